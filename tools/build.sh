@@ -1,0 +1,7 @@
+#!/bin/sh
+# Configure and build navmc in build/ (Release). Extra CMake arguments are passed on.
+set -eu
+cd "$(dirname "$0")/.."
+BUILD_DIR="${NAVMC_BUILD_DIR:-build}"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$BUILD_DIR" -j "$(nproc)"
