@@ -11,3 +11,4 @@ target_include_directories(navmc_nav PUBLIC
   $<INSTALL_INTERFACE:include/navmc>)
 target_link_libraries(navmc_nav PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:navmc_options>)
 target_compile_features(navmc_nav PUBLIC cxx_std_20)
+include(filter/sources.cmake OPTIONAL)

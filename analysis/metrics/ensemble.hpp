@@ -72,7 +72,11 @@ struct TrialRecord {
   std::vector<RowMatrixXd> error;      ///< per group: K x m, estimated minus true
   std::vector<RowMatrixXd> variance;   ///< per group: K x m, filter's predicted variance
   std::vector<Eigen::VectorXd> nees;   ///< per NEES block: K values
-  Eigen::VectorXd nis;                 ///< NIS values, first nis_count valid (capacity M)
+  /// NIS per GNSS update slot: slot j is the j-th scheduled update of the run, the
+  /// same for every trial (the accumulator averages slot by slot and checks that the
+  /// times agree). A trial that skips a scheduled update (outage, no fix) leaves NaN
+  /// at that slot (use set_nis); a rejected update still has its NIS.
+  Eigen::VectorXd nis;                 ///< NIS values, first nis_count slots used (capacity M)
   Eigen::VectorXd nis_time;            ///< their times [s since start]
   int nis_count = 0;
   TrialStatus status = TrialStatus::ok;
@@ -87,8 +91,11 @@ struct TrialRecord {
   void resize(const EnsembleLayout& layout);
   /// Sets every value to NaN, the counters to zero and the status to ok; keeps storage.
   void reset();
-  /// Stores one NIS value. @throws std::length_error beyond the capacity.
+  /// Stores one NIS value in the next slot. @throws std::length_error beyond the capacity.
   void add_nis(double time, double value);
+  /// Stores a NIS value (NaN: not available) in a given slot; nis_count grows to slot + 1.
+  /// @throws std::out_of_range outside [0, capacity).
+  void set_nis(int slot, double time, double value);
   /// Marks the trial diverged at an epoch (the accumulator then skips its statistics).
   void mark_diverged(int epoch) {
     status = TrialStatus::diverged;
@@ -108,8 +115,8 @@ class EnsembleAccumulator {
  public:
   explicit EnsembleAccumulator(EnsembleLayout layout);
 
-  /// Adds a trial. Diverged trials are not included in the statistics; their index and
-  /// epoch are recorded. A record's trial index of -1 is replaced by the number of
+  /// Adds a trial. Diverged trials are not included in the statistics (nor in the
+  /// counters or the final errors); their index and epoch are recorded. A record's trial index of -1 is replaced by the number of
   /// records added so far. @throws std::invalid_argument if the record does not match
   /// the layout, or its NIS times differ from those of earlier trials.
   void add(const TrialRecord& record);
@@ -123,7 +130,7 @@ class EnsembleAccumulator {
 
   // Per group g, K x m; an element with no sample is NaN (std needs two).
   [[nodiscard]] RowMatrixXd mean(int g) const;   ///< mean error over trials
-  [[nodiscard]] RowMatrixXd std(int g) const;    ///< sample standard deviation (N - 1)
+  [[nodiscard]] RowMatrixXd stddev(int g) const; ///< sample standard deviation (N - 1)
   [[nodiscard]] RowMatrixXd rms(int g) const;    ///< sqrt(mean of error^2)
   [[nodiscard]] RowMatrixXd sigma(int g) const;  ///< sqrt(mean of predicted variance)
   [[nodiscard]] RowMatrixXi64 count(int g) const;  ///< error samples per element

@@ -1,5 +1,7 @@
 #include "nav/ins/error_state.hpp"
 
+#include <Eigen/LU>
+
 #include "nav/core/rotation.hpp"
 
 namespace navmc::nav {

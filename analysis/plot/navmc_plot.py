@@ -1,0 +1,438 @@
+#!/usr/bin/env python3
+"""Plot a navmc result file.
+
+usage: navmc_plot.py RESULT.h5 [-o DIR] [--trials N] [--points]
+
+The kind of file is detected from its contents:
+  run    has /errors                (layout: analysis/io/run_file.hpp)
+  allan  has /tau and /gyro/adev    (/tau (M), /{gyro,accel}/{adev,theory} (M x 3))
+  sweep  has /sweep/table           (a group of 1-D columns with attribute `varied`, or a
+                                     compound dataset) and /points/NNN laid out like runs
+PNG files are written to DIR (default: RESULT_plots beside the input) and listed on
+standard output, one per line. Exit status: 0 ok, 2 unknown file, 3 missing package.
+"""
+
+import argparse
+import math
+import os
+import re
+import sys
+
+
+def _missing(package):
+    print(f"navmc plot: missing Python package {package} (apt-get install {package})",
+          file=sys.stderr)
+    sys.exit(3)
+
+
+try:
+    import numpy as np
+except ImportError:
+    _missing("python3-numpy")
+try:
+    import h5py
+except ImportError:
+    _missing("python3-h5py")
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    _missing("python3-matplotlib")
+
+DPI = 120
+G0 = 9.80665  # standard gravity [m/s^2], for display in mg / ug
+DEG = math.pi / 180.0
+
+# Display conversions: (SI unit, group-name hint) -> (factor, display unit).
+# Values are stored in SI; these make the axes readable.
+
+
+def display_unit(units, name=""):
+    name = name.lower()
+    if units == "rad":
+        return 1.0 / DEG, "deg"
+    if units == "rad/s":
+        return 3600.0 / DEG, "deg/h"
+    if units == "m/s^2" and ("accel" in name or "bias" in name):
+        return 1.0 / (1e-3 * G0), "mg"
+    if units == "1" and ("scale" in name or "coupling" in name):
+        return 1e6, "ppm"
+    return 1.0, units
+
+
+def attr_str(obj, key, default=None):
+    if key not in obj.attrs:
+        return default
+    v = obj.attrs[key]
+    if isinstance(v, bytes):
+        return v.decode("utf-8", "replace")
+    if isinstance(v, np.ndarray) and v.shape == ():
+        v = v[()]
+        if isinstance(v, bytes):
+            return v.decode("utf-8", "replace")
+    return str(v)
+
+
+def attr_list(obj, key):
+    """A string-array attribute (or a comma/space separated string) as a list of str."""
+    if key not in obj.attrs:
+        return []
+    v = obj.attrs[key]
+    if isinstance(v, (str, bytes)):
+        s = v.decode() if isinstance(v, bytes) else v
+        return [p for p in re.split(r"[,\s]+", s) if p]
+    out = []
+    for x in np.atleast_1d(v):
+        out.append(x.decode() if isinstance(x, bytes) else str(x))
+    return out
+
+
+def attr_float(obj, key, default=float("nan")):
+    if key not in obj.attrs:
+        return default
+    try:
+        return float(np.asarray(obj.attrs[key]).reshape(-1)[0])
+    except (TypeError, ValueError, IndexError):
+        return default
+
+
+def scenario_name(f, fallback):
+    name = attr_str(f, "name")
+    if name:
+        return name
+    yaml_text = attr_str(f, "scenario", "") or ""
+    m = re.search(r"^name:\s*(.+?)\s*$", yaml_text, re.MULTILINE)
+    if m:
+        return m.group(1).strip().strip("'\"")
+    return fallback
+
+
+def time_axis(t):
+    """Seconds -> (values, label) in s, min or h for readability."""
+    t = np.asarray(t, dtype=float)
+    span = np.nanmax(t) - np.nanmin(t) if t.size else 0.0
+    if span > 3 * 3600:
+        return t / 3600.0, "time [h]", 3600.0
+    if span > 600:
+        return t / 60.0, "time [min]", 60.0
+    return t, "time [s]", 1.0
+
+
+def default_axes(name, dim):
+    if dim == 3 and name.endswith("_ned"):
+        return ["N", "E", "D"]
+    if dim == 3:
+        return ["x", "y", "z"]
+    if dim == 6 and "coupling" in name:
+        return ["xy", "xz", "yx", "yz", "zx", "zy"]
+    return [str(i) for i in range(dim)]
+
+
+def shade_outages(ax, outages, tscale):
+    for i, (a, b) in enumerate(outages):
+        ax.axvspan(a / tscale, b / tscale, color="0.85", zorder=0,
+                   label="GNSS outage" if i == 0 else None)
+
+
+def save(fig, path, written):
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    written.append(path)
+
+
+# ---------------------------------------------------------------- runs
+
+def plot_run(g, outdir, title, written, max_trials=5, prefix=""):
+    t_raw = np.asarray(g["time"][...], dtype=float)
+    t, tlabel, tscale = time_axis(t_raw)
+    trials_in_stats = int(np.asarray(g.attrs.get("trials", 0)))
+    outages = np.asarray(g["outages"][...], dtype=float).reshape(-1, 2) if "outages" in g else []
+
+    for q in sorted(g["errors"].keys()):
+        eg = g["errors"][q]
+        if "rms" not in eg:
+            continue
+        rms = np.asarray(eg["rms"][...], dtype=float)
+        if rms.ndim == 1:
+            rms = rms[:, None]
+        dim = rms.shape[1]
+        sigma = np.asarray(eg["sigma"][...], dtype=float).reshape(rms.shape) if "sigma" in eg else None
+        mean = np.asarray(eg["mean"][...], dtype=float).reshape(rms.shape) if "mean" in eg else None
+        units = attr_str(eg, "units", "") or ""
+        factor, unit = display_unit(units, q)
+        labels = attr_list(eg, "axes") or default_axes(q, dim)
+        trials = None
+        if "trials" in g and q in g["trials"] and max_trials > 0:
+            d = g["trials"][q]
+            rows = np.arange(d.shape[0])
+            if "status" in g["trials"]:  # draw trials that stayed in the statistics
+                status = np.asarray(g["trials"]["status"][...]).reshape(-1)
+                rows = rows[status[:rows.size] == 0]
+            rows = rows[:max_trials]
+            if rows.size > 0:
+                trials = np.asarray(d[rows.tolist()], dtype=float).reshape(rows.size,
+                                                                           rms.shape[0], dim)
+
+        fig, axes = plt.subplots(dim, 1, sharex=True, figsize=(9, 2.1 * dim + 1.2), squeeze=False)
+        for j in range(dim):
+            ax = axes[j, 0]
+            shade_outages(ax, outages, tscale)
+            if sigma is not None:
+                s = sigma[:, j] * factor
+                ax.fill_between(t, -3 * s, 3 * s, color="tab:blue", alpha=0.12, lw=0,
+                                label="filter ±3σ")
+                ax.plot(t, s, color="tab:blue", lw=1.0, ls="--", label="filter ±1σ")
+                ax.plot(t, -s, color="tab:blue", lw=1.0, ls="--")
+            if trials is not None:
+                for i in range(trials.shape[0]):
+                    ax.plot(t, trials[i, :, j] * factor, color="0.4", lw=0.6, alpha=0.35,
+                            label="trials" if i == 0 else None)
+            if mean is not None:
+                ax.plot(t, mean[:, j] * factor, color="tab:green", lw=0.9, label="ensemble mean")
+            ax.plot(t, rms[:, j] * factor, color="tab:red", lw=1.6, label="ensemble RMS")
+            ax.set_ylabel(f"{labels[j] if j < len(labels) else j} [{unit}]")
+            ax.grid(True, alpha=0.3)
+        axes[0, 0].legend(loc="upper left", fontsize=8, ncol=3, framealpha=0.85)
+        axes[-1, 0].set_xlabel(tlabel)
+        fig.suptitle(f"{title}: {q} error ({trials_in_stats} trials)")
+        fig.tight_layout()
+        save(fig, os.path.join(outdir, f"{prefix}{q}.png"), written)
+
+    if "consistency" in g:
+        c = g["consistency"]
+        order = ["nees_position", "nees_velocity", "nees_attitude", "nees"]
+        blocks = [b for b in order if b in c] + sorted(
+            b for b in c.keys() if b.startswith("nees") and b not in order and b != "nees_time")
+        if blocks:
+            fig, axes = plt.subplots(len(blocks), 1, sharex=True,
+                                     figsize=(9, 2.2 * len(blocks) + 1.2), squeeze=False)
+            for i, b in enumerate(blocks):
+                ax = axes[i, 0]
+                plot_consistency(ax, t, np.asarray(c[b][...], dtype=float), c[b], b)
+                shade_outages(ax, outages, tscale)
+            axes[0, 0].legend(loc="upper right", fontsize=8, ncol=3, framealpha=0.85)
+            axes[-1, 0].set_xlabel(tlabel)
+            fig.suptitle(f"{title}: average NEES over {trials_in_stats} trials")
+            fig.tight_layout()
+            save(fig, os.path.join(outdir, f"{prefix}nees.png"), written)
+        if "nis" in c and c["nis"].shape[0] > 0:
+            nis = np.asarray(c["nis"][...], dtype=float)
+            tn = np.asarray(c["nis_time"][...], dtype=float) / tscale if "nis_time" in c \
+                else np.arange(nis.size)
+            fig, ax = plt.subplots(1, 1, figsize=(9, 3.6))
+            plot_consistency(ax, tn, nis, c["nis"], "average NIS", marker=True)
+            shade_outages(ax, outages, tscale)
+            ax.legend(loc="upper right", fontsize=8, ncol=3, framealpha=0.85)
+            ax.set_xlabel(tlabel if "nis_time" in c else "update index")
+            fig.suptitle(f"{title}: average NIS over {trials_in_stats} trials")
+            fig.tight_layout()
+            save(fig, os.path.join(outdir, f"{prefix}nis.png"), written)
+
+
+def plot_consistency(ax, t, values, ds, label, marker=False):
+    dof = attr_float(ds, "dof")
+    lo, hi = attr_float(ds, "lower95"), attr_float(ds, "upper95")
+    if np.isfinite(lo) and np.isfinite(hi):
+        ax.axhspan(lo, hi, color="tab:green", alpha=0.18, lw=0, label="95% bounds")
+    if np.isfinite(dof):
+        ax.axhline(dof, color="tab:green", lw=1.0, ls="--", label=f"dof = {dof:g}")
+    ax.plot(t, values, color="tab:red", lw=1.0 if not marker else 0.6,
+            marker="." if marker else None, ms=3, label=label)
+    finite = values[np.isfinite(values) & (values > 0)]
+    if finite.size and np.isfinite(hi) and np.isfinite(lo) and lo > 0:
+        top, bottom = max(finite.max(), hi), min(finite.min(), lo)
+        if top / bottom > 30:
+            ax.set_yscale("log")
+    share = attr_float(ds, "inside_share")
+    ax.set_ylabel(label if not np.isfinite(share) else f"{label}\n({100 * share:.0f}% inside)")
+    ax.grid(True, alpha=0.3, which="both")
+
+
+# ---------------------------------------------------------------- Allan
+
+def plot_allan(f, outdir, title, written):
+    tau = np.asarray(f["tau"][...], dtype=float)
+    for sensor in ("gyro", "accel"):
+        if sensor not in f or "adev" not in f[sensor]:
+            continue
+        sg = f[sensor]
+        adev = np.asarray(sg["adev"][...], dtype=float).reshape(tau.size, -1)
+        theory = np.asarray(sg["theory"][...], dtype=float).reshape(tau.size, -1) \
+            if "theory" in sg else None
+        units = attr_str(sg["adev"], "units") or attr_str(sg, "units") or \
+            ("rad/s" if sensor == "gyro" else "m/s^2")
+        if units == "rad/s":
+            factor, unit = 3600.0 / DEG, "deg/h"
+        elif units == "m/s^2":
+            factor, unit = 1.0 / (1e-6 * G0), "µg"
+        else:
+            factor, unit = 1.0, units
+        fig, ax = plt.subplots(1, 1, figsize=(7.5, 5.5))
+        colors = ["tab:red", "tab:green", "tab:blue"]
+        for j in range(adev.shape[1]):
+            col = colors[j % 3]
+            name = "xyz"[j] if j < 3 else str(j)
+            ax.loglog(tau, adev[:, j] * factor, color=col, lw=1.4, marker="o", ms=3,
+                      label=f"{name} simulated")
+            if theory is not None:
+                ax.loglog(tau, theory[:, j] * factor, color=col, lw=1.2, ls="--",
+                          label=f"{name} theory")
+        ax.set_xlabel("averaging time τ [s]")
+        ax.set_ylabel(f"Allan deviation [{unit}]")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, ncol=2)
+        ax.set_title(f"{title}: {sensor} Allan deviation")
+        fig.tight_layout()
+        save(fig, os.path.join(outdir, f"allan_{sensor}.png"), written)
+
+
+# ---------------------------------------------------------------- sweeps
+
+def read_table(f):
+    """The sweep table as an ordered dict name -> numpy array, and the varied names."""
+    t = f["sweep"]["table"]
+    cols = {}
+    if isinstance(t, h5py.Group):
+        for name in t.keys():
+            cols[name] = t[name][...]
+    else:
+        data = t[...]
+        for name in data.dtype.names:
+            cols[name] = data[name]
+    for name, v in list(cols.items()):
+        if v.dtype.kind in ("S", "O"):
+            cols[name] = np.array([x.decode() if isinstance(x, bytes) else str(x) for x in v])
+    varied = attr_list(t, "varied") or attr_list(f["sweep"], "varied")
+    if not varied:
+        strings = [n for n, v in cols.items() if v.dtype.kind in ("U", "S", "O")]
+        varied = strings[:1] or list(cols.keys())[:1]
+    return t, cols, varied
+
+
+def metric_unit(t, name):
+    if isinstance(t, h5py.Group) and name in t:
+        u = attr_str(t[name], "units")
+        if u:
+            return u
+    n = name.lower()
+    if "share" in n or "nis" in n or "nees" in n:
+        return "1"
+    if "per_second" in n:
+        return "1/s"
+    if "run_time" in n or n.endswith("_s"):
+        return "s"
+    if any(k in n for k in ("rms", "cep", "horizontal", "vertical", "error", "_m")):
+        return "m"
+    return ""
+
+
+def is_numeric(v):
+    return v.dtype.kind in ("i", "u", "f")
+
+
+def plot_sweep(f, outdir, title, written):
+    t, cols, varied = read_table(f)
+    varied = [v for v in varied if v in cols]
+    if not varied:
+        raise SystemExit("navmc plot: /sweep/table has no varied column")
+    x_name = varied[0]
+    series_name = varied[1] if len(varied) > 1 else None
+    skip = set(varied) | {"point", "index", "id"}
+    metrics = [n for n, v in cols.items() if n not in skip and is_numeric(v) and v.ndim == 1]
+    x = cols[x_name]
+    categorical = not is_numeric(x)
+    if categorical:
+        cats = list(dict.fromkeys(x.tolist()))
+        xpos = np.array([cats.index(v) for v in x.tolist()], dtype=float)
+    else:
+        xpos = x.astype(float)
+    series = [None] if series_name is None else list(dict.fromkeys(cols[series_name].tolist()))
+    for metric in metrics:
+        y = cols[metric].astype(float)
+        fig, ax = plt.subplots(1, 1, figsize=(8, 5))
+        for s in series:
+            sel = np.ones(x.shape, bool) if s is None else (cols[series_name] == s)
+            order = np.argsort(xpos[sel], kind="stable")
+            label = None if s is None else f"{series_name} = {s}"
+            ax.plot(xpos[sel][order], y[sel][order], marker="o", ms=4, lw=1.3, label=label)
+        if categorical:
+            ax.set_xticks(range(len(cats)))
+            ax.set_xticklabels(cats, rotation=20 if len(cats) > 4 else 0, ha="right"
+                               if len(cats) > 4 else "center")
+        else:
+            pos = xpos[np.isfinite(xpos)]
+            if pos.size and pos.min() > 0 and pos.max() / pos.min() >= 100:
+                ax.set_xscale("log")
+        xu = metric_unit(t, x_name)
+        ax.set_xlabel(f"{x_name} [{xu}]" if xu else x_name)
+        yu = metric_unit(t, metric)
+        ax.set_ylabel(f"{metric} [{yu}]" if yu else metric)
+        yp = y[np.isfinite(y)]
+        if yp.size and yp.min() > 0 and yp.max() / yp.min() >= 100:
+            ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        if series_name is not None:
+            ax.legend(fontsize=8)
+        ax.set_title(f"{title}: {metric} vs {x_name}")
+        fig.tight_layout()
+        save(fig, os.path.join(outdir, f"sweep_{metric}.png"), written)
+
+
+# ---------------------------------------------------------------- main
+
+def detect(f):
+    if "sweep" in f and isinstance(f["sweep"], h5py.Group) and "table" in f["sweep"]:
+        return "sweep"
+    if "tau" in f and ("gyro" in f or "accel" in f):
+        return "allan"
+    if "errors" in f:
+        return "run"
+    return None
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description="Plot a navmc result file (run, Allan or sweep).")
+    p.add_argument("result", help="result file (.h5)")
+    p.add_argument("-o", "--output", help="output directory (default: RESULT_plots)")
+    p.add_argument("--trials", type=int, default=5, help="individual trials drawn (default 5)")
+    p.add_argument("--points", action="store_true",
+                   help="for a sweep, also plot every /points/NNN run into DIR/points/NNN")
+    a = p.parse_args(argv)
+
+    if not os.path.exists(a.result):
+        print(f"navmc plot: no such file: {a.result}", file=sys.stderr)
+        return 2
+    outdir = a.output or os.path.splitext(a.result)[0] + "_plots"
+    os.makedirs(outdir, exist_ok=True)
+    stem = os.path.splitext(os.path.basename(a.result))[0]
+    written = []
+    with h5py.File(a.result, "r") as f:
+        kind = detect(f)
+        title = scenario_name(f, stem)
+        if kind == "run":
+            plot_run(f, outdir, title, written, max_trials=a.trials)
+        elif kind == "allan":
+            plot_allan(f, outdir, title, written)
+        elif kind == "sweep":
+            plot_sweep(f, outdir, title, written)
+            if a.points and "points" in f:
+                for name in sorted(f["points"].keys()):
+                    g = f["points"][name]
+                    if "errors" not in g:
+                        continue
+                    sub = os.path.join(outdir, "points", name)
+                    os.makedirs(sub, exist_ok=True)
+                    plot_run(g, sub, f"{scenario_name(g, title)} [{name}]", written,
+                             max_trials=a.trials)
+        else:
+            print(f"navmc plot: {a.result} is not a navmc run, Allan or sweep file",
+                  file=sys.stderr)
+            return 2
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

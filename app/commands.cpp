@@ -1,0 +1,279 @@
+#include "app/commands.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "analysis/io/h5.hpp"
+#include "analysis/io/run_file.hpp"
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+#include "navmc/version.hpp"
+#include "sim/imu/imu_allan.hpp"
+#include "sim/trajectory/truth.hpp"
+
+namespace navmc::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void error_line(const std::string& msg) { std::fprintf(stderr, "navmc: error: %s\n", msg.c_str()); }
+
+// Output target: refuse to overwrite without --force; the directory must be
+// creatable. Errors here are bad input (exit 2), found before any work.
+fs::path prepare_output(const std::string& requested, const std::string& fallback, bool force) {
+  fs::path out = requested.empty() ? fs::path(fallback) : fs::path(requested);
+  if (fs::exists(out) && !force)
+    throw ConfigError(out.string() + ": output file exists (use --force to overwrite)");
+  if (fs::exists(out) && fs::is_directory(out)) throw ConfigError(out.string() + ": output path is a directory");
+  std::error_code ec;
+  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+  if (ec) throw ConfigError(out.string() + ": cannot create output directory: " + ec.message());
+  return out;
+}
+
+void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
+  const analysis::RunSummary& m = r.summary;
+  std::printf("\nnavmc run: %s  (%lld of %lld trials%s, %.2f s, %.1f trials/s)\n", s.name.c_str(),
+              static_cast<long long>(r.trials_done), static_cast<long long>(r.trials_requested),
+              r.complete ? "" : ", INCOMPLETE", r.seconds, m.trials_per_second);
+  std::printf("  %-38s %12s\n", "metric", "value");
+  auto row = [](const char* name, double v, const char* unit) { std::printf("  %-38s %12.4g %s\n", name, v, unit); };
+  row("final horizontal error (RMS)", m.final_horizontal_rms, "m");
+  row("final vertical error (RMS)", m.final_vertical_rms, "m");
+  row("time-RMS horizontal error", m.time_rms_horizontal, "m");
+  row("time-RMS vertical error", m.time_rms_vertical, "m");
+  row("CEP50 of final horizontal error", m.cep50, "m");
+  row("CEP95 of final horizontal error", m.cep95, "m");
+  for (const auto& [name, share] : m.nees_inside_share) {
+    const std::string label = "epochs with A" + name + " in 95% bounds";
+    std::printf("  %-38s %11.1f %%\n", label.c_str(), 100.0 * share);
+  }
+  if (s.gnss.enabled) {
+    std::printf("  %-38s %12.4g  [%.4g, %.4g]\n", "mean NIS (95% bounds)", m.mean_nis, m.mean_nis_bounds.lower,
+                m.mean_nis_bounds.upper);
+    std::printf("  %-38s %11.1f %%\n", "epochs with mean NIS in 95% bounds", 100.0 * m.nis_inside_share);
+  }
+  std::printf("  %-38s %12lld\n", "rejected GNSS updates", static_cast<long long>(m.rejected_updates));
+  std::printf("  %-38s %12lld\n", "saturated IMU samples", static_cast<long long>(m.saturated_samples));
+  std::printf("  %-38s %12d\n", "diverged trials (excluded)", m.diverged_trials);
+  std::printf("  results: %s\n", out.string().c_str());
+}
+
+}  // namespace
+
+std::atomic<bool>& stop_flag() { return g_stop; }
+
+void install_signal_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+int cmd_check(const std::string& scenario, const std::vector<std::string>& set) {
+  try {
+    const Scenario s = load_scenario(scenario, set);
+    (void)sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);  // trajectory errors too
+    std::cout << describe(s);
+    std::cout << "# OK: " << scenario << " is valid\n";
+    return kExitOk;
+  } catch (const ConfigError& e) {
+    error_line(e.what());
+    return kExitBadInput;
+  } catch (const sim::TrajectoryError& e) {
+    error_line(scenario + ": trajectory: " + e.what());
+    return kExitBadInput;
+  }
+}
+
+int cmd_run(const RunCommand& c) {
+  fs::path out;
+  Scenario s;
+  try {
+    std::vector<std::string> set = c.set;
+    if (c.trials) set.push_back("trials=" + std::to_string(*c.trials));
+    if (c.seed) set.push_back("seed=" + std::to_string(*c.seed));
+    s = load_scenario(c.scenario, set);
+    out = prepare_output(c.output, "results/" + s.name + ".h5", c.force);
+  } catch (const ConfigError& e) {
+    error_line(e.what());
+    return kExitBadInput;
+  }
+  try {
+    std::optional<analysis::h5::AtomicFile> file;
+    try {
+      file.emplace(out);  // proves the path writable before any work
+    } catch (const std::exception& e) {
+      error_line(out.string() + ": cannot write output: " + e.what());
+      return kExitBadInput;
+    }
+    sim::Truth truth;
+    try {
+      truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+    } catch (const sim::TrajectoryError& e) {
+      error_line(c.scenario + ": trajectory: " + e.what());
+      return kExitBadInput;
+    }
+    RunOptions opt;
+    opt.threads = c.threads;
+    opt.quiet = c.quiet;
+    opt.stop = &stop_flag();
+    std::optional<analysis::h5::TrialWriter> per_trial;
+    if (s.output.per_trial) {
+      per_trial.emplace(file->root(), make_layout(s));
+      opt.on_trial = [&](const analysis::TrialRecord& r) { per_trial->append(r); };
+    }
+    RunResult r = run_monte_carlo(s, truth, opt);
+    if (r.trials_done == 0) {
+      error_line("interrupted before any trial finished; nothing written");
+      return kExitInterrupted;
+    }
+    analysis::h5::RunMetadata meta;
+    meta.version = navmc::version;
+    meta.scenario_yaml = s.resolved_yaml;
+    meta.attributes["name"] = s.name;
+    meta.seed = s.seed;
+    meta.created = analysis::h5::iso8601_utc_now();
+    meta.trials_requested = r.trials_requested;
+    meta.complete = r.complete;
+    for (const auto& o : s.gnss.outages) meta.outages.push_back({o.start, o.start + o.duration});
+    analysis::h5::write_run(file->root(), *r.stats, r.summary, meta);
+    file->commit();
+    if (!c.quiet) print_summary(s, r, out);
+    if (!r.complete) {
+      std::fprintf(stderr, "navmc: interrupted: wrote the statistics of the first %lld trials, marked incomplete\n",
+                   static_cast<long long>(r.trials_done));
+      return kExitInterrupted;
+    }
+    return kExitOk;
+  } catch (const std::exception& e) {
+    error_line(e.what());
+    return kExitRuntime;
+  }
+}
+
+int cmd_allan(const AllanCommand& c) {
+  fs::path out;
+  Scenario s;
+  double duration = 3.0 * 3600.0;
+  try {
+    s = load_scenario(c.scenario, c.set);
+    if (!c.duration.empty()) {
+      try {
+        duration = parse_quantity_as(c.duration, dims::time);
+      } catch (const UnitError& e) {
+        throw ConfigError("--duration: " + std::string(e.what()));
+      }
+      if (!(duration > 0.0) || duration > 30 * 86400.0)
+        throw ConfigError("--duration: must be positive and at most 30 days");
+    }
+    if (duration * s.imu.rate_hz < 4.0) throw ConfigError("--duration: shorter than 4 IMU samples");
+    out = prepare_output(c.output, "results/" + s.name + "-allan.h5", c.force);
+  } catch (const ConfigError& e) {
+    error_line(e.what());
+    return kExitBadInput;
+  }
+  try {
+    analysis::h5::AtomicFile file(out);
+    const sim::AllanResult a = sim::simulate_allan(s.imu, duration, s.seed, 0);
+    if (stop_flag().load()) {
+      error_line("interrupted; nothing written");
+      return kExitInterrupted;
+    }
+    auto& root = file.root();
+    root.set_attr("navmc_version", std::string(navmc::version));
+    root.set_attr("scenario", s.resolved_yaml);
+    root.set_attr("name", s.name);
+    root.set_attr("created", analysis::h5::iso8601_utc_now());
+    root.set_attr("seed", static_cast<std::uint64_t>(s.seed));
+    root.set_attr("duration", duration);
+    root.set_attr("dt", a.dt);
+    root.write("tau", a.tau).set_attr("units", "s");
+    auto put = [&](const std::string& group, const std::string& name, const Eigen::MatrixX3d& m, const char* units) {
+      const analysis::RowMatrixXd r = m;
+      root.require_group(group).write(name, r).set_attr("units", units);
+    };
+    put("gyro", "adev", a.gyro_adev, "rad/s");
+    put("gyro", "theory", a.gyro_theory, "rad/s");
+    put("accel", "adev", a.accel_adev, "m/s^2");
+    put("accel", "theory", a.accel_theory, "m/s^2");
+    root.write_int64("cluster_size", a.cluster_size);
+    file.commit();
+    if (!c.quiet) {
+      std::printf("navmc allan: %s, %.0f s at %.0f Hz (%lld samples)\n", s.name.c_str(), duration, s.imu.rate_hz,
+                  static_cast<long long>(a.samples));
+      std::printf("  %10s  %-33s  %-33s\n", "tau [s]", "gyro ADEV x,y,z [deg/h]", "accel ADEV x,y,z [ug]");
+      const double dph = 180.0 / 3.14159265358979323846 * 3600.0, ug = 1.0 / 9.80665e-6;
+      for (std::size_t i = 0; i < a.tau.size(); ++i)
+        std::printf("  %10.3f  %10.4g %10.4g %10.4g   %10.4g %10.4g %10.4g\n", a.tau[i],
+                    a.gyro_adev(static_cast<Eigen::Index>(i), 0) * dph, a.gyro_adev(static_cast<Eigen::Index>(i), 1) * dph,
+                    a.gyro_adev(static_cast<Eigen::Index>(i), 2) * dph, a.accel_adev(static_cast<Eigen::Index>(i), 0) * ug,
+                    a.accel_adev(static_cast<Eigen::Index>(i), 1) * ug, a.accel_adev(static_cast<Eigen::Index>(i), 2) * ug);
+      std::printf("  results: %s\n", out.string().c_str());
+    }
+    return kExitOk;
+  } catch (const std::exception& e) {
+    error_line(e.what());
+    return kExitRuntime;
+  }
+}
+
+std::string find_plot_python(std::string& missing) {
+  const char* candidates[] = {"/usr/bin/python3", "python3"};
+  missing.clear();
+  for (const char* py : candidates) {
+    const std::string probe = std::string(py) + " -c 'import h5py' >/dev/null 2>&1";
+    const std::string probe2 = std::string(py) + " -c 'import matplotlib' >/dev/null 2>&1";
+    const bool h5 = std::system(probe.c_str()) == 0;
+    const bool mpl = std::system(probe2.c_str()) == 0;
+    if (h5 && mpl) return py;
+    if (missing.empty()) {
+      if (!h5) missing += "python3-h5py";
+      if (!mpl) missing += std::string(missing.empty() ? "" : " ") + "python3-matplotlib";
+    }
+  }
+  return "";
+}
+
+namespace {
+std::string plot_script() {
+  const char* env = std::getenv("NAVMC_PLOT_SCRIPT");
+  if (env && *env) return env;
+  return std::string(NAVMC_SOURCE_DIR_PATH) + "/analysis/plot/navmc_plot.py";
+}
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+}  // namespace
+
+int cmd_plot(const std::string& result, const std::string& out_dir) {
+  if (!fs::exists(result)) {
+    error_line(result + ": no such file");
+    return kExitBadInput;
+  }
+  std::string missing;
+  const std::string py = find_plot_python(missing);
+  if (py.empty()) {
+    error_line("plotting needs Python 3 with h5py and matplotlib; missing: " + missing +
+               " (install with: apt-get install " + missing + ")");
+    return kExitRuntime;
+  }
+  std::string cmd = py + " " + shell_quote(plot_script()) + " " + shell_quote(result);
+  if (!out_dir.empty()) cmd += " -o " + shell_quote(out_dir);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) return WIFEXITED(rc) ? WEXITSTATUS(rc) : kExitRuntime;
+  return kExitOk;
+}
+
+}  // namespace navmc::app

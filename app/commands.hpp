@@ -1,0 +1,50 @@
+// The navmc subcommands, callable from the CLI and from tests. Each returns
+// the process exit status: 0 success, 1 a declared check failed, 2 bad input
+// (nothing written), 3 a runtime failure (I/O), 130 interrupted.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace navmc::app {
+
+inline constexpr int kExitOk = 0, kExitCheckFailed = 1, kExitBadInput = 2, kExitRuntime = 3, kExitInterrupted = 130;
+
+struct RunCommand {
+  std::string scenario;
+  std::string output;                  // "" : results/<name>.h5
+  std::optional<std::int64_t> trials;  // overrides `trials`
+  std::optional<std::uint64_t> seed;   // overrides `seed`
+  int threads = 0;                     // 0: all cores
+  std::vector<std::string> set;        // key.path=value
+  bool force = false;
+  bool quiet = false;
+  bool check = false;
+};
+
+struct AllanCommand {
+  std::string scenario;
+  std::string output;   // "" : results/<name>-allan.h5
+  std::string duration;  // with a unit, e.g. "3 h"; "" : 3 h
+  std::vector<std::string> set;
+  bool force = false;
+  bool quiet = false;
+};
+
+/// The flag that SIGINT / SIGTERM set (installed by the CLI).
+std::atomic<bool>& stop_flag();
+void install_signal_handlers();
+
+int cmd_run(const RunCommand& c);
+int cmd_check(const std::string& scenario, const std::vector<std::string>& set);
+int cmd_allan(const AllanCommand& c);
+int cmd_plot(const std::string& result, const std::string& out_dir);
+
+/// The Python interpreter that has h5py and matplotlib ("" if none; `missing`
+/// then names the Debian packages to install).
+std::string find_plot_python(std::string& missing);
+
+}  // namespace navmc::app

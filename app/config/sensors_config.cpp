@@ -1,0 +1,287 @@
+#include "app/config/sensors_config.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/config/units.hpp"
+
+namespace navmc::app {
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+constexpr double kMaxImuRateHz = 2000.0;
+
+// A scalar quantity whose unit may have any of `allowed` dimensions; a plain
+// number is SI of the first. *which = index of the matched dimension.
+double quantity_any(const Node& n, const std::vector<Dim>& allowed, int* which) {
+  if (!n.is_scalar()) n.fail("expected a value in " + si_unit(allowed.front()) + " (or with a unit)");
+  Quantity q;
+  try {
+    q = parse_quantity(n.string());
+  } catch (const UnitError& e) {
+    n.fail(e.what());
+  }
+  if (!q.had_unit) {
+    *which = 0;
+    return q.value;
+  }
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    if (q.dim == allowed[i]) {
+      *which = static_cast<int>(i);
+      return q.value;
+    }
+  }
+  std::string list;
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    if (i > 0) list += " or ";
+    list += si_unit(allowed[i]);
+  }
+  // (built with += : GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&)
+  std::string msg = "'";
+  msg += n.string();
+  msg += "' has unit of ";
+  msg += si_unit(q.dim);
+  msg += ", expected ";
+  msg += list;
+  n.fail(msg);
+}
+
+// Vector / matrix readers with a per-element reader.
+template <class Elem>
+Vector3d vector3_with(const Node& n, Elem elem) {
+  if (n.is_scalar()) return Vector3d::Constant(elem(n));
+  if (!n.is_sequence() || n.size() != 3) n.fail("expected a value or a list of 3 values");
+  Vector3d v;
+  for (int i = 0; i < 3; ++i) v(i) = elem(n.at(static_cast<std::size_t>(i)));
+  return v;
+}
+
+template <class Elem>
+Matrix3d matrix3_with(const Node& n, Elem elem) {
+  if (!n.is_sequence()) n.fail("expected a 3x3 matrix (3 rows of 3 values)");
+  Matrix3d M;
+  if (n.size() == 9) {
+    for (int i = 0; i < 9; ++i) M(i / 3, i % 3) = elem(n.at(static_cast<std::size_t>(i)));
+    return M;
+  }
+  if (n.size() != 3) n.fail("expected a 3x3 matrix (3 rows of 3 values)");
+  for (int r = 0; r < 3; ++r) {
+    const Node row = n.at(static_cast<std::size_t>(r));
+    if (!row.is_sequence() || row.size() != 3) row.fail("expected a row of 3 values");
+    for (int c = 0; c < 3; ++c) M(r, c) = elem(row.at(static_cast<std::size_t>(c)));
+  }
+  return M;
+}
+
+void require_nonneg(const Node& n, const Vector3d& v, const char* what) {
+  if (!((v.array() >= 0.0).all())) n.fail(std::string(what) + " must be >= 0");
+}
+void require_nonneg(const Node& n, const Matrix3d& m, const char* what) {
+  if (!((m.array() >= 0.0).all())) n.fail(std::string(what) + " must be >= 0");
+}
+
+Vector3d nonneg_vector(const Node& n, const Dim& d, const char* what) {
+  const Vector3d v = n.vector3(d);
+  require_nonneg(n, v, what);
+  return v;
+}
+
+// {sigma: v3, value: v3}
+sim::VectorTerm vector_term(const Node& n, const Dim& d) {
+  n.expect_map();
+  n.check_keys({"sigma", "value"});
+  sim::VectorTerm t;
+  if (auto s = n.get("sigma")) t.sigma = nonneg_vector(*s, d, "sigma");
+  if (auto v = n.get("value")) t.value = v->vector3(d);
+  return t;
+}
+
+// {sigma: scalar | m3, value: m3}; `off_diagonal` for cross-coupling (zero diagonal).
+template <class Elem>
+sim::MatrixTerm matrix_term(const Node& n, Elem elem, bool off_diagonal) {
+  n.expect_map();
+  n.check_keys({"sigma", "value"});
+  sim::MatrixTerm t;
+  if (auto s = n.get("sigma")) {
+    if (s->is_scalar()) {
+      t.sigma = Matrix3d::Constant(elem(*s));
+      if (off_diagonal) t.sigma.diagonal().setZero();
+    } else {
+      t.sigma = matrix3_with(*s, elem);
+      if (off_diagonal && !t.sigma.diagonal().isZero(0.0))
+        s->fail("the diagonal of cross_coupling must be zero (scale factors are set by scale_factor)");
+    }
+    require_nonneg(*s, t.sigma, "sigma");
+  }
+  if (auto v = n.get("value")) {
+    t.value = matrix3_with(*v, elem);
+    if (off_diagonal && !t.value.diagonal().isZero(0.0))
+      v->fail("the diagonal of cross_coupling must be zero (scale factors are set by scale_factor)");
+  }
+  return t;
+}
+
+// {sigma: v3, correlation_time: s}, shared by the IMU bias instability and the GNSS correlated error.
+void gauss_markov(const Node& n, const Dim& d, Vector3d& sigma, double& correlation_time) {
+  n.expect_map();
+  n.check_keys({"sigma", "correlation_time"});
+  sigma = Vector3d::Zero();
+  correlation_time = 0.0;
+  if (auto s = n.get("sigma")) sigma = nonneg_vector(*s, d, "sigma");
+  if (auto t = n.get("correlation_time")) {
+    correlation_time = t->quantity(dims::time);
+    if (!(correlation_time > 0.0)) t->fail("correlation_time must be > 0");
+  } else if (!sigma.isZero(0.0)) {
+    n.fail("a sigma > 0 needs a correlation_time");
+  }
+}
+
+struct TriadDims {
+  Dim bias, random_walk, noise, increment, range;
+};
+
+sim::SensorSpec parse_sensor(const Node& n, const TriadDims& d, double rate_hz, bool gyro, sim::MatrixTerm* g_sens) {
+  n.expect_map();
+  if (gyro) {
+    n.check_keys({"bias", "bias_instability", "random_walk", "noise", "scale_factor", "cross_coupling", "quantization",
+                  "range", "g_sensitivity"});
+  } else {
+    n.check_keys({"bias", "bias_instability", "random_walk", "noise", "scale_factor", "cross_coupling", "quantization",
+                  "range"});
+  }
+  sim::SensorSpec s;
+  if (auto b = n.get("bias")) s.bias = vector_term(*b, d.bias);
+  if (auto b = n.get("bias_instability"))
+    gauss_markov(*b, d.bias, s.bias_instability.sigma, s.bias_instability.correlation_time);
+  if (auto r = n.get("random_walk")) s.random_walk = nonneg_vector(*r, d.random_walk, "random_walk");
+  if (auto w = n.get("noise")) s.noise = nonneg_vector(*w, d.noise, "noise");
+  if (auto f = n.get("scale_factor")) s.scale_factor = vector_term(*f, dims::none);
+  if (auto c = n.get("cross_coupling")) {
+    // dimensionless, or a small angle (misalignment): 1 mrad = 1e-3
+    auto elem = [](const Node& e) {
+      int which = 0;
+      return quantity_any(e, {dims::none, dims::angle}, &which);
+    };
+    s.cross_coupling = matrix_term(*c, elem, true);
+  }
+  if (auto q = n.get("quantization")) {
+    // the increment step, or the step of a rate output times the interval
+    const Dim rate_dim = d.range;
+    auto elem = [&](const Node& e) {
+      int which = 0;
+      const double v = quantity_any(e, {d.increment, rate_dim}, &which);
+      return which == 1 ? v / rate_hz : v;
+    };
+    s.quantization = vector3_with(*q, elem);
+    require_nonneg(*q, s.quantization, "quantization");
+  }
+  if (auto r = n.get("range")) s.range = nonneg_vector(*r, d.range, "range");
+  if (gyro) {
+    if (auto g = n.get("g_sensitivity")) {
+      auto elem = [](const Node& e) { return e.quantity(dims::g_sensitivity); };
+      *g_sens = matrix_term(*g, elem, false);
+    }
+  }
+  return s;
+}
+
+std::string hz(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v << " Hz";
+  return os.str();
+}
+
+}  // namespace
+
+sim::ImuSpec parse_imu(const Node& imu) {
+  imu.expect_map();
+  imu.check_keys({"rate", "preset", "accel", "gyro"});
+  sim::ImuSpec spec;
+  if (auto p = imu.get("preset")) (void)p->string();  // merged by the caller
+  const Node rate = imu["rate"];
+  spec.rate_hz = rate.quantity(dims::frequency);
+  if (!(spec.rate_hz > 0.0)) rate.fail("the IMU rate must be > 0");
+  if (spec.rate_hz > kMaxImuRateHz) rate.fail("the IMU rate must be at most 2 kHz, got " + hz(spec.rate_hz));
+
+  const TriadDims accel{dims::acceleration, dims::accel_random_walk, dims::velocity_random_walk, dims::velocity,
+                        dims::acceleration};
+  const TriadDims gyro{dims::angular_rate, dims::rate_random_walk, dims::angle_random_walk, dims::angle,
+                       dims::angular_rate};
+  if (auto a = imu.get("accel")) spec.accel = parse_sensor(*a, accel, spec.rate_hz, false, nullptr);
+  if (auto g = imu.get("gyro")) {
+    sim::MatrixTerm g_sens;
+    static_cast<sim::SensorSpec&>(spec.gyro) = parse_sensor(*g, gyro, spec.rate_hz, true, &g_sens);
+    spec.gyro.g_sensitivity = g_sens;
+  }
+  return spec;
+}
+
+sim::GnssSpec parse_gnss(const Node& gnss) {
+  gnss.expect_map();
+  gnss.check_keys({"enabled", "rate", "position_noise", "velocity_noise", "velocity", "lever_arm", "outages",
+                   "correlated_position_error"});
+  sim::GnssSpec s;
+  if (auto e = gnss.get("enabled")) s.enabled = e->boolean();
+  if (auto v = gnss.get("velocity")) s.velocity = v->boolean();
+  if (s.enabled || gnss.has("rate")) {
+    const Node rate = gnss["rate"];
+    s.rate_hz = rate.quantity(dims::frequency);
+    if (!(s.rate_hz > 0.0)) rate.fail("the GNSS rate must be > 0");
+  }
+  if (s.enabled || gnss.has("position_noise"))
+    s.position_noise = nonneg_vector(gnss["position_noise"], dims::length, "position_noise");
+  if ((s.enabled && s.velocity) || gnss.has("velocity_noise"))
+    s.velocity_noise = nonneg_vector(gnss["velocity_noise"], dims::velocity, "velocity_noise");
+  if (auto l = gnss.get("lever_arm")) s.lever_arm_b = l->vector3(dims::length, false);
+  if (auto c = gnss.get("correlated_position_error"))
+    gauss_markov(*c, dims::length, s.correlated_position_error.sigma, s.correlated_position_error.correlation_time);
+  if (auto o = gnss.get("outages")) {
+    if (!o->is_sequence()) o->fail("expected a list of {start, duration}");
+    for (std::size_t i = 0; i < o->size(); ++i) {
+      const Node w = o->at(i);
+      w.expect_map();
+      w.check_keys({"start", "duration"});
+      sim::GnssOutage out;
+      out.start = w["start"].quantity(dims::time);
+      if (!(out.start >= 0.0)) w["start"].fail("an outage cannot start before the run (start >= 0)");
+      out.duration = w["duration"].quantity(dims::time);
+      if (!(out.duration > 0.0)) w["duration"].fail("an outage duration must be > 0");
+      s.outages.push_back(out);
+    }
+  }
+  return s;
+}
+
+void validate_gnss(const sim::GnssSpec& s, const Node& gnss, double imu_rate_hz, double duration_s) {
+  if (!s.enabled) return;
+  const Node rate = gnss["rate"];
+  if (s.rate_hz > imu_rate_hz * (1.0 + 1e-9))
+    rate.fail("the GNSS rate " + hz(s.rate_hz) + " is above the IMU rate " + hz(imu_rate_hz));
+  const double ratio = imu_rate_hz / s.rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+    rate.fail("the IMU rate " + hz(imu_rate_hz) + " must be an integer multiple of the GNSS rate " + hz(s.rate_hz) +
+              " (fixes fall on IMU samples)");
+  if (s.outages.empty()) return;
+  const Node outages = gnss["outages"];
+  for (std::size_t i = 0; i < s.outages.size(); ++i) {
+    const sim::GnssOutage& a = s.outages[i];
+    if (a.start >= duration_s) {
+      std::ostringstream os;
+      os << "outage starts at " << a.start << " s, at or after the end of the run (" << duration_s << " s)";
+      outages.at(i)["start"].fail(os.str());
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const sim::GnssOutage& b = s.outages[j];
+      if (a.start < b.start + b.duration && b.start < a.start + a.duration)
+        outages.at(i).fail("outage " + std::to_string(i + 1) + " overlaps outage " + std::to_string(j + 1));
+    }
+  }
+}
+
+}  // namespace navmc::app

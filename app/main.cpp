@@ -1,0 +1,80 @@
+// navmc command line (the only CLI11 code).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "app/commands.hpp"
+#include "navmc/version.hpp"
+
+using namespace navmc::app;
+
+int main(int argc, char** argv) {
+  CLI::App app{"navmc: Monte-Carlo sensor-error and INS/GNSS integration simulator"};
+  app.set_version_flag("--version", std::string("navmc ") + navmc::version);
+  app.require_subcommand(1);
+  app.footer(
+      "Examples:\n"
+      "  navmc run scenarios/default.yaml\n"
+      "  navmc run scenarios/default.yaml --trials 500 --threads 2 -o out.h5 --force\n"
+      "  navmc run scenarios/default.yaml --set imu.preset=navigation --set 'gnss.outages=[{start: 300 s, duration: 120 s}]'\n"
+      "  navmc check scenarios/default.yaml\n"
+      "  navmc allan scenarios/default.yaml --duration 3h\n"
+      "  navmc plot results/default.h5 -o results/default");
+
+  RunCommand run;
+  auto* run_cmd = app.add_subcommand("run", "Run a scenario's Monte-Carlo trials and write statistics to HDF5");
+  run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->required();
+  run_cmd->add_option("-o,--output", run.output, "Output HDF5 file (default results/<name>.h5)");
+  std::int64_t trials = -1;
+  std::int64_t seed = -1;
+  run_cmd->add_option("--trials", trials, "Number of trials (overrides `trials`)");
+  run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--seed", seed, "Random seed (overrides `seed`)");
+  run_cmd->add_option("--set", run.set, "Override a scenario key: key.path=value (YAML flow syntax)");
+  run_cmd->add_flag("--force", run.force, "Overwrite an existing output file");
+  run_cmd->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
+  run_cmd->add_flag("--check", run.check, "Evaluate the scenario's checks (or the default); exit 1 if any fails");
+  run_cmd->footer(
+      "Examples:\n  navmc run scenarios/default.yaml\n"
+      "  navmc run scenarios/default.yaml --trials 1000 --seed 7 -o big.h5 --force\n"
+      "  navmc run scenarios/default.yaml --set imu.accel.bias.value='[100 ug, 0, 0]'");
+
+  std::string check_scenario;
+  std::vector<std::string> check_set;
+  auto* check_cmd = app.add_subcommand("check", "Validate a scenario and print it resolved (presets and defaults filled in)");
+  check_cmd->add_option("scenario", check_scenario, "Scenario YAML file")->required();
+  check_cmd->add_option("--set", check_set, "Override a scenario key: key.path=value");
+  check_cmd->footer("Example:\n  navmc check scenarios/default.yaml --set imu.preset=consumer");
+
+  AllanCommand allan;
+  auto* allan_cmd = app.add_subcommand("allan", "Simulate the scenario's IMU at rest and write its Allan deviation");
+  allan_cmd->add_option("scenario", allan.scenario, "Scenario YAML file")->required();
+  allan_cmd->add_option("--duration", allan.duration, "Simulated time, with a unit (default 3 h)");
+  allan_cmd->add_option("-o,--output", allan.output, "Output HDF5 file (default results/<name>-allan.h5)");
+  allan_cmd->add_option("--set", allan.set, "Override a scenario key: key.path=value");
+  allan_cmd->add_flag("--force", allan.force, "Overwrite an existing output file");
+  allan_cmd->add_flag("--quiet", allan.quiet, "No summary on the terminal");
+  allan_cmd->footer("Example:\n  navmc allan scenarios/default.yaml --duration 3h -o allan.h5");
+
+  std::string plot_file, plot_dir;
+  auto* plot_cmd = app.add_subcommand("plot", "Write PNG figures of a result, sweep or Allan file");
+  plot_cmd->add_option("result", plot_file, "HDF5 file written by navmc")->required();
+  plot_cmd->add_option("-o,--output", plot_dir, "Output directory (default: beside the file)");
+  plot_cmd->footer("Example:\n  navmc plot results/default.h5 -o figures/");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  install_signal_handlers();
+  if (trials >= 0) run.trials = trials;
+  if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
+  if (*run_cmd) return cmd_run(run);
+  if (*check_cmd) return cmd_check(check_scenario, check_set);
+  if (*allan_cmd) return cmd_allan(allan);
+  if (*plot_cmd) return cmd_plot(plot_file, plot_dir);
+  return kExitBadInput;
+}

@@ -1,0 +1,313 @@
+#include "app/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "app/config/sensors_config.hpp"
+#include "app/config/trajectory_config.hpp"
+
+namespace navmc::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::int64_t kMaxTrials = 10'000'000;
+
+TreePtr child(const Tree& t, std::string_view key) {
+  if (t.kind != Tree::Kind::map) return nullptr;
+  for (const auto& [k, v] : t.entries)
+    if (k == key) return v;
+  return nullptr;
+}
+
+void put(Tree& t, const std::string& key, TreePtr value) {
+  if (t.kind == Tree::Kind::null) t.kind = Tree::Kind::map;
+  for (auto& [k, v] : t.entries)
+    if (k == key) {
+      v = std::move(value);
+      return;
+    }
+  t.entries.emplace_back(key, std::move(value));
+}
+
+void erase(Tree& t, std::string_view key) {
+  std::erase_if(t.entries, [&](const auto& e) { return e.first == key; });
+}
+
+// `include: file` or `include: [a, b]`: included files lie underneath, the
+// including file on top. Paths are relative to the including file.
+TreePtr load_with_includes(const std::string& path, int depth) {
+  TreePtr t = parse_yaml_file(path);
+  if (t->kind == Tree::Kind::null) {
+    t->kind = Tree::Kind::map;
+  }
+  Node root(t, "");
+  if (!root.is_map()) root.fail("a scenario file must be a map of keys");
+  const auto inc = root.get("include");
+  if (!inc) return t;
+  if (depth > 8) inc->fail("includes nested more than 8 deep (a cycle?)");
+  std::vector<Node> files;
+  if (inc->is_sequence()) {
+    for (std::size_t i = 0; i < inc->size(); ++i) files.push_back(inc->at(i));
+  } else {
+    files.push_back(*inc);
+  }
+  auto base = std::make_shared<Tree>();
+  base->kind = Tree::Kind::map;
+  base->origin = t->origin;
+  for (const Node& f : files) {
+    fs::path p = f.string();
+    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    if (!fs::exists(p)) f.fail("included file '" + p.string() + "' does not exist");
+    merge_into(*base, *load_with_includes(p.string(), depth + 1));
+  }
+  erase(*t, "include");
+  erase(*base, "include");
+  merge_into(*base, *t);
+  return base;
+}
+
+std::vector<std::string> preset_names(const std::vector<std::string>& dirs) {
+  std::vector<std::string> names;
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(d, ec))
+      if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  return names;
+}
+
+// imu tree with `preset: name` -> preset file underneath, the tree's own keys on top.
+TreePtr expand_preset(const TreePtr& imu, const std::string& imu_path, const std::vector<std::string>& dirs) {
+  if (!imu || imu->kind != Tree::Kind::map) return imu;
+  const TreePtr p = child(*imu, "preset");
+  if (!p) return imu;
+  const Node pn(p, imu_path + ".preset");
+  const std::string name = pn.string();
+  for (const auto& d : dirs) {
+    const fs::path f = fs::path(d) / (name + ".yaml");
+    if (fs::exists(f)) {
+      TreePtr base = parse_yaml_file(f.string());
+      Node b(base, imu_path);
+      if (!b.is_map()) b.fail("preset file is not a map of imu keys");
+      if (child(*base, "preset")) b.fail("a preset file may not name another preset");
+      merge_into(*base, *imu);
+      return base;
+    }
+  }
+  const std::string near = closest_match(name, preset_names(dirs));
+  std::string all;
+  for (const auto& n : preset_names(dirs)) all += (all.empty() ? "" : ", ") + n;
+  pn.fail("unknown IMU preset '" + name + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+          "; presets: " + all);
+}
+
+InitialErrorSpec parse_initial_errors(const std::optional<Node>& n) {
+  InitialErrorSpec s;
+  if (!n) return s;
+  n->check_keys({"attitude", "velocity", "position"});
+  auto one = [&](const char* key, const Dim& d, Eigen::Vector3d& sigma, Eigen::Vector3d& value) {
+    const auto k = n->get(key);
+    if (!k) return;
+    if (k->is_map()) {
+      k->check_keys({"sigma", "value"});
+      if (auto sg = k->get("sigma")) sigma = sg->vector3(d);
+      if (auto v = k->get("value")) value = v->vector3(d, false);
+    } else {
+      sigma = k->vector3(d);
+    }
+    if ((sigma.array() < 0).any()) k->fail("a 1-sigma must not be negative");
+  };
+  one("attitude", dims::angle, s.attitude_sigma, s.attitude_value);
+  one("velocity", dims::velocity, s.velocity_sigma, s.velocity_value);
+  one("position", dims::length, s.position_sigma, s.position_value);
+  return s;
+}
+
+std::int64_t ratio(double rate_hi, double rate_lo, const Node& n, const char* what) {
+  const double r = rate_hi / rate_lo;
+  const std::int64_t k = std::llround(r);
+  if (k < 1 || std::abs(r - static_cast<double>(k)) > 1e-9 * r)
+    n.fail(std::string("the IMU rate must be an integer multiple of the ") + what + " rate (ratio " +
+           std::to_string(r) + ")");
+  return k;
+}
+
+}  // namespace
+
+std::vector<std::string> preset_search_path(const std::string& scenario_file) {
+  const fs::path dir = fs::path(scenario_file).parent_path();
+  std::vector<std::string> d;
+  d.push_back((dir / "presets").string());
+  d.push_back((dir / ".." / "presets").string());
+  d.push_back((dir / ".." / "scenarios" / "presets").string());
+  d.push_back(std::string(NAVMC_DEFAULT_SCENARIO_DIR) + "/presets");
+  return d;
+}
+
+std::int64_t Scenario::imu_steps() const { return std::llround(duration * imu.rate_hz); }
+std::int64_t Scenario::steps_per_output() const { return std::llround(imu.rate_hz / output.rate_hz); }
+std::int64_t Scenario::steps_per_gnss() const { return std::llround(imu.rate_hz / gnss.rate_hz); }
+
+TreePtr load_scenario_tree(const std::string& path, const std::vector<std::string>& set_overrides) {
+  if (!fs::exists(path)) throw ConfigError(path + ": scenario file does not exist");
+  TreePtr t = load_with_includes(path, 0);
+  for (const auto& s : set_overrides) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError("--set " + s + ": expected key.path=value");
+    set_path(*t, s.substr(0, eq), s.substr(eq + 1));
+  }
+  return t;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& set_overrides) {
+  return scenario_from_tree(load_scenario_tree(path, set_overrides), path);
+}
+
+Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_file) {
+  TreePtr merged = merged_in->clone();
+  const auto dirs = preset_search_path(source_file);
+
+  // Expand presets, and give the filter its models: filter.model.X defaults to X (matched).
+  TreePtr imu = expand_preset(child(*merged, "imu"), "imu", dirs);
+  if (imu) put(*merged, "imu", imu);
+  TreePtr filter = child(*merged, "filter");
+  if (!filter) {
+    filter = std::make_shared<Tree>();
+    filter->kind = Tree::Kind::map;
+    filter->origin = merged->origin;
+    put(*merged, "filter", filter);
+  }
+  if (filter->kind == Tree::Kind::map) {
+    TreePtr model = child(*filter, "model");
+    if (!model) {
+      model = std::make_shared<Tree>();
+      model->kind = Tree::Kind::map;
+      model->origin = filter->origin;
+      put(*filter, "model", model);
+    }
+    if (model->kind == Tree::Kind::map) {
+      for (const char* key : {"imu", "gnss", "initial_errors"}) {
+        TreePtr own = child(*model, key);
+        TreePtr base;
+        if (std::string(key) == "imu" && own && child(*own, "preset")) {
+          base = expand_preset(own, "filter.model.imu", dirs);
+        } else {
+          const TreePtr truth = child(*merged, key);
+          base = truth ? truth->clone() : nullptr;
+          if (base && own) merge_into(*base, *own);
+          if (!base && own) base = own;
+        }
+        if (base) put(*model, key, base);
+      }
+    }
+  }
+
+  Scenario s;
+  s.source_file = source_file;
+  s.resolved_tree = merged;
+  s.resolved_yaml = to_yaml(*merged);
+  const Node root(merged, "");
+  root.check_keys({"name", "duration", "trials", "seed", "trajectory", "imu", "gnss", "initial_errors", "filter",
+                   "output", "sweep", "checks", "description"});
+  s.name = root.get("name") ? root["name"].string() : fs::path(source_file).stem().string();
+  if (s.name.empty() || s.name.find('/') != std::string::npos) root["name"].fail("name must be a non-empty word");
+  s.duration = root["duration"].quantity_in(dims::time, 0.0, 30 * 86400.0, true);
+  if (auto t = root.get("trials")) {
+    s.trials = t->integer();
+    if (s.trials < 1 || s.trials > kMaxTrials)
+      t->fail("trials must be between 1 and " + std::to_string(kMaxTrials));
+  } else {
+    s.trials = 100;
+  }
+  if (auto sd = root.get("seed")) {
+    const std::int64_t v = sd->integer();
+    if (v < 0) sd->fail("seed must be a non-negative integer");
+    s.seed = static_cast<std::uint64_t>(v);
+  }
+
+  const Node imu_node = root["imu"];
+  s.imu = parse_imu(imu_node);
+  const std::optional<Node> gnss_node = root.get("gnss");
+  if (gnss_node) {
+    s.gnss = parse_gnss(*gnss_node);
+  } else {
+    s.gnss.enabled = false;
+  }
+  s.trajectory = parse_trajectory(root["trajectory"], fs::path(source_file).parent_path().string());
+  s.initial_errors = parse_initial_errors(root.get("initial_errors"));
+
+  // output
+  if (auto o = root.get("output")) {
+    o->check_keys({"rate", "per_trial"});
+    if (auto r = o->get("rate")) s.output.rate_hz = r->quantity_in(dims::frequency, 0.0, s.imu.rate_hz, true);
+    if (auto p = o->get("per_trial")) s.output.per_trial = p->boolean();
+    if (auto r = o->get("rate")) ratio(s.imu.rate_hz, s.output.rate_hz, *r, "output");
+  } else {
+    ratio(s.imu.rate_hz, s.output.rate_hz, imu_node, "output");
+  }
+  if (gnss_node && s.gnss.enabled) validate_gnss(s.gnss, *gnss_node, s.imu.rate_hz, s.duration);
+  if (gnss_node && s.gnss.enabled) ratio(s.imu.rate_hz, s.gnss.rate_hz, (*gnss_node)["rate"], "GNSS");
+
+  // filter
+  const Node f = root["filter"];
+  f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "covariance_interval",
+                "use_velocity", "gate", "model"});
+  FilterSpec& fs_ = s.filter;
+  if (auto a = f.get("architecture"))
+    fs_.architecture =
+        a->choice({"closed_loop", "open_loop"}) == "closed_loop" ? nav::Architecture::closed_loop : nav::Architecture::open_loop;
+  if (auto st = f.get("states")) {
+    const std::string v = st->choice({"biases", "scale_factors", "cross_couplings"});
+    fs_.states = v == "biases" ? nav::StateSet::biases
+                               : (v == "scale_factors" ? nav::StateSet::scale_factors : nav::StateSet::cross_couplings);
+  }
+  if (auto d = f.get("discretization")) {
+    const std::string v = d->choice({"first_order", "trapezoidal", "van_loan"});
+    fs_.discretization = v == "first_order" ? nav::Discretization::first_order
+                                            : (v == "trapezoidal" ? nav::Discretization::trapezoidal
+                                                                  : nav::Discretization::van_loan);
+  }
+  if (auto g = f.get("gravity_gradient"))
+    fs_.gravity_gradient = g->choice({"full", "radial"}) == "full" ? nav::GravityGradient::full : nav::GravityGradient::radial;
+  if (auto b = f.get("bias_model"))
+    fs_.bias_model =
+        b->choice({"random_walk", "gauss_markov"}) == "random_walk" ? FilterBiasModel::random_walk : FilterBiasModel::gauss_markov;
+  if (auto c = f.get("covariance_interval")) {
+    const std::int64_t k = c->integer();
+    if (k < 1 || k > 1000) c->fail("covariance_interval must be between 1 and 1000 IMU steps");
+    fs_.covariance_interval = static_cast<int>(k);
+  }
+  if (auto u = f.get("use_velocity")) fs_.use_velocity = u->boolean();
+  if (auto g = f.get("gate")) {
+    g->check_keys({"probability"});
+    fs_.gate_probability = (*g)["probability"].quantity_in(dims::none, 0.0, 1.0, true);
+    if (!(fs_.gate_probability < 1.0)) (*g)["probability"].fail("gate probability must be below 1");
+  }
+  const Node model = f["model"];
+  model.check_keys({"imu", "gnss", "initial_errors"});
+  fs_.model_imu = parse_imu(model["imu"]);
+  fs_.model_gnss = model.get("gnss") ? parse_gnss(model["gnss"]) : s.gnss;
+  fs_.model_initial = parse_initial_errors(model.get("initial_errors"));
+  if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
+    model["imu"].fail("the filter's IMU rate must equal the IMU's rate");
+  if (s.gnss.enabled && !gnss_node) root.fail("gnss is enabled but has no settings");
+  return s;
+}
+
+std::string describe(const Scenario& s) {
+  std::ostringstream os;
+  os << "# navmc resolved scenario: " << s.source_file << "\n"
+     << "# duration " << format_si(s.duration, dims::time) << ", " << s.imu_steps() << " IMU steps at "
+     << format_si(s.imu.rate_hz, dims::frequency) << ", " << s.trials << " trials, seed " << s.seed << "\n"
+     << "# statistics every " << s.steps_per_output() << " IMU steps";
+  if (s.gnss.enabled) os << ", GNSS every " << s.steps_per_gnss() << " IMU steps";
+  os << "\n# filter: " << nav::state_count(s.filter.states) << " states\n"
+     << "# values below are as written (units as given); SI inside\n"
+     << s.resolved_yaml;
+  return os.str();
+}
+
+}  // namespace navmc::app

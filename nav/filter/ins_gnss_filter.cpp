@@ -1,0 +1,138 @@
+#include "nav/filter/ins_gnss_filter.hpp"
+
+#include <Eigen/Cholesky>
+#include <stdexcept>
+#include <string>
+
+#include "nav/gnss/loosely_coupled.hpp"
+
+namespace navmc::nav {
+
+namespace {
+
+bool finite_state(const NavState& s) {
+  return s.r_eb_e.allFinite() && s.v_eb_e.allFinite() && s.C_b_e.allFinite();
+}
+
+template <class Mat>
+bool symmetric(const Mat& P, double rel_tol) {
+  const double scale = P.cwiseAbs().maxCoeff();
+  return (P - P.transpose()).cwiseAbs().maxCoeff() <= rel_tol * scale;
+}
+
+}  // namespace
+
+template <int N>
+InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
+                                const ImuErrorEstimate& initial_sensor_estimate)
+    : config_(config), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate) {
+  if (state_count(config.states) != N)
+    throw std::invalid_argument("FilterConfig.states has " + std::to_string(state_count(config.states)) +
+                                " states but the filter has " + std::to_string(N));
+  if (config.covariance_interval < 1) throw std::invalid_argument("FilterConfig.covariance_interval must be >= 1");
+  if (!(config.gate_threshold >= 0.0)) throw std::invalid_argument("FilterConfig.gate_threshold must be >= 0");
+  if (!config.lever_arm_b.allFinite()) throw std::invalid_argument("FilterConfig.lever_arm_b must be finite");
+  validate(config.imu);
+  if (!finite_state(initial_ins)) throw std::invalid_argument("InsGnssFilter: initial INS state is not finite");
+  if (!P0.allFinite() || !symmetric(P0, 1e-12))
+    throw std::invalid_argument("InsGnssFilter: P0 must be finite and symmetric");
+  if (Eigen::LLT<Covariance>(P0).info() != Eigen::Success)
+    throw std::invalid_argument("InsGnssFilter: P0 must be positive definite");
+  P_ = P0.template selfadjointView<Eigen::Upper>();
+  refresh_sensor_correction();
+  block_.reset();
+}
+
+template <int N>
+void InsGnssFilter<N>::refresh_sensor_correction() {
+  A_a_ = sensor_correction_matrix(applied_.M_a);
+  A_g_ = sensor_correction_matrix(applied_.M_g);
+}
+
+template <int N>
+void InsGnssFilter<N>::propagate(const ImuIncrement& measured, double dt) {
+  const ImuIncrement c = correct_increment(measured, applied_.b_a, applied_.b_g, A_a_, A_g_, dt);
+  const Matrix3d C_b_e_old = ins_.C_b_e;
+  ins_ = mechanize(ins_, c, dt);
+  const double inv_dt = 1.0 / dt;
+  w_ib_b_ = c.dtheta_ib_b * inv_dt;
+  block_.add(C_b_e_old, ins_.C_b_e, c.dv_ib_b * inv_dt, w_ib_b_, dt);
+  if (block_.steps() >= config_.covariance_interval) flush_covariance();
+}
+
+template <int N>
+void InsGnssFilter<N>::flush_covariance() {
+  if (block_.steps() == 0) return;
+  const double T = block_.time();
+  const DynamicsAverages avg = block_.mean(ins_.r_eb_e, A_a_, A_g_);
+  const Covariance F = error_dynamics<N>(avg, config_.imu, config_.gravity_gradient);
+  const Covariance Qc = noise_density<N>(ins_.C_b_e, A_a_, A_g_, config_.imu);
+  const DiscreteModel<N> d = discretize<N>(F, Qc, T, config_.discretization);
+  if (config_.architecture == Architecture::open_loop) {
+    predict<N>(x_, P_, d.Phi, d.Q);  // seed (17), (18)
+  } else {
+    predict_covariance<N>(P_, d.Phi, d.Q);  // seed (23), x = 0
+  }
+  applied_ = propagate_applied_estimate(applied_, config_.imu, T);
+  block_.reset();
+}
+
+template <int N>
+template <int M>
+UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
+                                            const Eigen::Matrix<double, M, M>& R) {
+  const KalmanUpdateResult<N, M> k = joseph_update<N, M>(x_, P_, z, H, R, config_.gate_threshold);
+  UpdateResult out;
+  out.accepted = k.accepted;
+  out.nis = k.nis;
+  out.dim = M;
+  out.innovation.template head<M>() = k.innovation;
+  out.S.template topLeftCorner<M, M>() = k.S;
+  if (!k.accepted) {
+    ++rejected_updates_;
+    return out;
+  }
+  if (config_.architecture == Architecture::closed_loop) {
+    // seed (22)-(24): feed back and reset
+    ins_ = remove_nav_error(ins_, x_.template head<9>());
+    applied_ = add_sensor_states<N>(applied_, x_);
+    refresh_sensor_correction();
+    x_.setZero();
+  }
+  return out;
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_position(const Vector3d& r_ea_e, const Matrix3d& R_e) {
+  flush_covariance();
+  const LinearMeasurement<3, N> m = position_measurement<N>(ins_, config_.lever_arm_b, r_ea_e, R_e);
+  return apply_update<3>(m.z, m.H, m.R);
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_position_velocity(const Vector3d& r_ea_e, const Vector3d& v_ea_e,
+                                                        const Eigen::Matrix<double, 6, 6>& R_e) {
+  flush_covariance();
+  const LinearMeasurement<6, N> m =
+      position_velocity_measurement<N>(ins_, w_ib_b_, A_g_, config_.lever_arm_b, r_ea_e, v_ea_e, R_e);
+  return apply_update<6>(m.z, m.H, m.R);
+}
+
+template <int N>
+NavState InsGnssFilter<N>::solution() const {
+  // Closed loop: x = 0 between updates and this returns the INS exactly.
+  return remove_nav_error(ins_, x_.template head<9>());
+}
+
+template <int N>
+bool InsGnssFilter<N>::healthy() const {
+  if (!P_.allFinite() || !x_.allFinite() || !finite_state(ins_)) return false;
+  if (!symmetric(P_, 1e-9)) return false;
+  return Eigen::LLT<Covariance>(P_).info() == Eigen::Success;
+}
+
+template class InsGnssFilter<15>;
+template class InsGnssFilter<21>;
+template class InsGnssFilter<33>;
+
+}  // namespace navmc::nav

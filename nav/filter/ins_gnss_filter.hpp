@@ -1,0 +1,131 @@
+// Loosely coupled INS/GNSS error-state Kalman filter, closed or open loop,
+// with 15, 21 or 33 states (EQUATIONS.md "Integration architectures",
+// seed (16)-(29)).
+//
+// * State and sign conventions: nav/ins/error_state.hpp (errors "estimated
+//   minus true", residual sensor states). Dynamics and discretization:
+//   nav/ins/error_model.hpp. Measurement models: nav/gnss/loosely_coupled.hpp.
+// * propagate(): the measured increment is corrected with the APPLIED sensor
+//   estimate, mechanized (nav::mechanize), and the quantities F is linear in
+//   are integrated (trapezoidal in the attitude). Every covariance_interval
+//   steps (or on flush_covariance()) the block is discretized with the average
+//   F over the block (the first Magnus term of the product of the per-step
+//   transition matrices; exact for k = 1 up to the discretization method, and
+//   correct to O((k dt)^2 [F_i, F_j]) otherwise), P <- Phi P Phi^T + Q, and in
+//   open loop x <- Phi x. Gravity gradient and Qc are evaluated at the end of
+//   the block.
+// * Closed loop (seed (22)-(26)): after each accepted update the navigation
+//   errors are removed from the INS (remove_nav_error), the residual sensor
+//   states are added to the applied estimate, and x is reset to 0. P is not
+//   transformed by the reset (its Jacobian is I to first order).
+// * Open loop (seed (17)-(21)): the INS runs with the initial sensor estimate
+//   only; x holds the estimated total error of that INS; solution() is the
+//   INS with the estimated error removed. x is propagated only at block
+//   boundaries: call flush_covariance() before solution() for exactness.
+// * Gauss-Markov biases: the applied bias estimate decays with the model's
+//   deterministic dynamics (propagate_applied_estimate) at each block.
+// * No heap allocation and no virtual calls in propagate / update
+//   (fixed-size Eigen storage owned by the filter).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "nav/filter/kalman.hpp"
+#include "nav/ins/error_model.hpp"
+#include "nav/ins/error_state.hpp"
+#include "nav/ins/mechanization.hpp"
+
+namespace navmc::nav {
+
+enum class Architecture {
+  closed_loop,  // feedback to the INS and reset (seed 22-26)
+  open_loop,    // INS uncorrected, output = INS - estimated error (seed 17-21)
+};
+
+/// The filter's configuration: its beliefs and its numerical choices. SI.
+struct FilterConfig {
+  Architecture architecture = Architecture::closed_loop;
+  StateSet states = StateSet::biases;                           // must match N of InsGnssFilter<N>
+  Discretization discretization = Discretization::first_order;  // Phi and Q of each covariance block
+  GravityGradient gravity_gradient = GravityGradient::full;     // F23 model
+  int covariance_interval = 1;  // propagate P every k IMU steps, F averaged over the block [-] (>= 1)
+  ImuNoiseModel imu;            // noise and sensor-error dynamics the filter believes
+  Vector3d lever_arm_b = Vector3d::Zero();  // l_ba_b, IMU to GNSS antenna in body axes [m]
+  double gate_threshold = 0.0;  // NIS threshold, 0 = off; the caller computes it from a chi-square quantile [-]
+};
+
+/// Result of a GNSS update; the first `dim` entries of innovation and the
+/// top-left dim x dim block of S are valid.
+struct UpdateResult {
+  bool accepted = false;  // false: gated out (nis > gate_threshold) or S not positive definite
+  double nis = 0.0;       // v^T S^-1 v [-]
+  int dim = 0;            // measurement dimension (3 or 6)
+  Eigen::Matrix<double, 6, 1> innovation = Eigen::Matrix<double, 6, 1>::Zero();  // z - H x^- [m, m/s]
+  Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();           // H P^- H^T + R
+};
+
+template <int N>
+class InsGnssFilter {
+ public:
+  static_assert(N == 15 || N == 21 || N == 33, "the error state has 15, 21 or 33 elements");
+  using StateVector = Eigen::Matrix<double, N, 1>;
+  using Covariance = Eigen::Matrix<double, N, N>;
+
+  /// Throws std::invalid_argument if config.states does not have N states,
+  /// covariance_interval < 1, the noise model is invalid, or P0 is not
+  /// finite, symmetric and positive definite.
+  InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
+                const ImuErrorEstimate& initial_sensor_estimate = ImuErrorEstimate{});
+
+  /// One IMU interval: raw measured increments over dt [s] (dt > 0).
+  void propagate(const ImuIncrement& measured, double dt);
+  /// Propagates P (and x in open loop) over the partial block now.
+  void flush_covariance();
+
+  /// GNSS antenna position r_ea_e [m] with covariance R_e [m^2] (ECEF).
+  UpdateResult update_position(const Vector3d& r_ea_e, const Matrix3d& R_e);
+  /// GNSS antenna position [m] and velocity [m/s] with 6 x 6 covariance (ECEF).
+  UpdateResult update_position_velocity(const Vector3d& r_ea_e, const Vector3d& v_ea_e,
+                                        const Eigen::Matrix<double, 6, 6>& R_e);
+
+  /// The mechanized INS state (corrected after each update in closed loop).
+  const NavState& ins() const { return ins_; }
+  /// Best estimate: the INS in closed loop; the INS minus the estimated error in open loop.
+  NavState solution() const;
+  const StateVector& x() const { return x_; }
+  const Covariance& P() const { return P_; }
+  /// Applied estimate plus the residual sensor states of x.
+  ImuErrorEstimate sensor_estimate() const { return add_sensor_states<N>(applied_, x_); }
+  /// The estimate that corrects the increments before mechanization.
+  const ImuErrorEstimate& applied_sensor_estimate() const { return applied_; }
+  /// Corrected angular rate w^_ib_b of the last IMU interval [rad/s].
+  const Vector3d& corrected_angular_rate() const { return w_ib_b_; }
+  int rejected_updates() const { return rejected_updates_; }
+  /// P symmetric (to 1e-9 of its largest element), positive definite (LLT),
+  /// and P, x and the INS state all finite.
+  bool healthy() const;
+  const FilterConfig& config() const { return config_; }
+
+ private:
+  template <int M>
+  UpdateResult apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
+                            const Eigen::Matrix<double, M, M>& R);
+  void refresh_sensor_correction();
+
+  FilterConfig config_;
+  NavState ins_;
+  StateVector x_ = StateVector::Zero();
+  Covariance P_;
+  ImuErrorEstimate applied_;
+  Matrix3d A_a_ = Matrix3d::Identity();  // (I + M^_a)^-1 of applied_
+  Matrix3d A_g_ = Matrix3d::Identity();  // (I + M^_g)^-1 of applied_
+  Vector3d w_ib_b_ = Vector3d::Zero();   // last corrected angular rate [rad/s]
+  DynamicsAccumulator<N> block_;
+  int rejected_updates_ = 0;
+};
+
+extern template class InsGnssFilter<15>;
+extern template class InsGnssFilter<21>;
+extern template class InsGnssFilter<33>;
+
+}  // namespace navmc::nav

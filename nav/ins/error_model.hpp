@@ -1,0 +1,314 @@
+// Error-state dynamics of the ECEF INS (seed (16), Groves 14.2.3), the noise
+// model the filter believes, and the discretization to Phi and Q
+// (seed (27)-(29), Van Loan).
+//
+// Continuous model  dx' = F dx + G w,  E[w w^T] = Qw delta(t),  Qc = G Qw G^T.
+// With the conventions of error_state.hpp (errors "estimated minus true",
+// residual sensor states, A = (I + M^)^-1):
+//   F11 = -Omega_ie                             (attitude <- attitude)
+//   F15 = C^_b_e A_g F_xg(w^)                   (attitude <- gyro states)
+//   F21 = -[(C^_b_e f^_ib_b) x]                 (velocity <- attitude)
+//   F22 = -2 Omega_ie                           (Coriolis)
+//   F23 = d g / d r (gravity gradient, full J2 + centrifugal Jacobian by
+//         default, or Groves' radial (2 g0 / r_eS) u u^T)
+//   F24 = C^_b_e A_a F_xa(f^)                   (velocity <- accelerometer states)
+//   F32 = I
+//   sensor blocks: 0 (random walk / random constant) or -I / tau
+//   (first-order Gauss-Markov bias, seed (14), (15)).
+//   F_xa(f) = [I, diag(f), offdiag(f)] restricted to the state set: column for
+//   M_ij (i != j) is e_i f_j. A = I when no scale-factor / cross-coupling
+//   estimate is applied, which is F_xa of EQUATIONS.md exactly; with a non-zero
+//   M^ the factor A keeps F the exact Jacobian of the corrected mechanization.
+//   G: attitude <- C^ A_g w_g, velocity <- C^ A_a w_a, sensor states <- their
+//   driving noise (Gauss-Markov driving PSD 2 sigma^2 / tau).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "nav/ins/error_state.hpp"
+
+namespace navmc::nav {
+
+enum class BiasModel {
+  random_walk,   // b' = w, driving PSD q (q = 0: random constant)
+  gauss_markov,  // b' = -b / tau + w, driving PSD 2 sigma^2 / tau (+ the random-walk PSD, if given)
+};
+
+enum class Discretization {
+  first_order,  // Phi = I + F dt (seed 27), Q = Qc dt (seed 28)
+  trapezoidal,  // Phi = I + F dt + (F dt)^2 / 2, Q = (Phi Qc Phi^T + Qc) dt / 2 (seed 29)
+  van_loan,     // exact Phi = exp(F dt) and Q = int Phi Qc Phi^T (Van Loan 1978)
+};
+
+enum class GravityGradient {
+  full,    // exact Jacobian of the J2 + centrifugal gravity (nav::gravity_gradient_ecef)
+  radial,  // Groves: (2 g0 / r_eS) u u^T, g0 = somigliana_gravity(L), r_eS = geocentric_surface_radius(L)
+};
+
+/// What the filter believes about the IMU noise and the evolution of its
+/// errors. All SI. Each triad's vectors are per body axis x, y, z.
+struct ImuNoiseModel {
+  Vector3d accel_noise = Vector3d::Zero();  // VRW root-PSD [m/s/sqrt(s)] (= m/s^1.5)
+  Vector3d gyro_noise = Vector3d::Zero();   // ARW root-PSD [rad/sqrt(s)]
+  BiasModel accel_bias_model = BiasModel::random_walk;
+  BiasModel gyro_bias_model = BiasModel::random_walk;
+  // Random-walk driving PSD [(m/s^2)^2/s], [(rad/s)^2/s]. With a Gauss-Markov
+  // model it is added to 2 sigma^2 / tau: one state then carries both in-run
+  // terms (exact for times << tau, where both grow as a random walk).
+  Vector3d accel_bias_psd = Vector3d::Zero();
+  Vector3d gyro_bias_psd = Vector3d::Zero();
+  double accel_bias_tau = 3600.0;              // Gauss-Markov correlation time [s] (> 0)
+  double gyro_bias_tau = 3600.0;               // Gauss-Markov correlation time [s] (> 0)
+  Vector3d accel_bias_gm_sigma = Vector3d::Zero();  // Gauss-Markov steady sigma [m/s^2]
+  Vector3d gyro_bias_gm_sigma = Vector3d::Zero();   // Gauss-Markov steady sigma [rad/s]
+  Vector3d accel_scale_psd = Vector3d::Zero();      // scale-factor random-walk PSD [1/s] (0: random constant)
+  Vector3d gyro_scale_psd = Vector3d::Zero();       // [1/s]
+  Eigen::Matrix<double, 6, 1> accel_cross_psd = Eigen::Matrix<double, 6, 1>::Zero();  // cross-coupling RW PSD [1/s]
+  Eigen::Matrix<double, 6, 1> gyro_cross_psd = Eigen::Matrix<double, 6, 1>::Zero();   // [1/s]
+};
+
+/// Throws std::invalid_argument naming the member if a value is not usable
+/// (negative PSD or sigma, non-positive tau for a Gauss-Markov model, NaN).
+void validate(const ImuNoiseModel& imu);
+
+/// Driving PSD of the accelerometer / gyro bias states:
+/// random walk q, Gauss-Markov 2 sigma^2 / tau + q [(unit)^2/s].
+Vector3d accel_bias_driving_psd(const ImuNoiseModel& imu);
+Vector3d gyro_bias_driving_psd(const ImuNoiseModel& imu);
+
+template <int N>
+using SquareMatrix = Eigen::Matrix<double, N, N>;
+
+/// The estimated quantities F and G are evaluated at (instantaneous values).
+struct LinearizationPoint {
+  Matrix3d C_b_e = Matrix3d::Identity();  // C^_b_e
+  Vector3d r_eb_e = Vector3d::Zero();     // r^_eb_e [m]
+  Vector3d f_ib_b = Vector3d::Zero();     // corrected specific force f^_ib_b [m/s^2]
+  Vector3d w_ib_b = Vector3d::Zero();     // corrected angular rate w^_ib_b [rad/s]
+  Matrix3d A_a = Matrix3d::Identity();    // (I + M^_a)^-1 of the applied estimate
+  Matrix3d A_g = Matrix3d::Identity();    // (I + M^_g)^-1
+};
+
+/// Time averages over an interval of everything F is linear in, so that the
+/// average F over the interval (the first Magnus term of Phi) is F built from
+/// them. Instantaneous values give the instantaneous F.
+struct DynamicsAverages {
+  Matrix3d C_b_e = Matrix3d::Identity();                          // mean C^_b_e
+  Vector3d f_ib_e = Vector3d::Zero();                             // mean C^_b_e f^_ib_b [m/s^2]
+  Eigen::Matrix<double, 3, 9> Cf = Eigen::Matrix<double, 3, 9>::Zero();  // col 3k+j: mean C^.col(k) f^_j [m/s^2]
+  Eigen::Matrix<double, 3, 9> Cw = Eigen::Matrix<double, 3, 9>::Zero();  // col 3k+j: mean C^.col(k) w^_j [rad/s]
+  Vector3d r_eb_e = Vector3d::Zero();                             // position of the gravity gradient [m]
+  Matrix3d A_a = Matrix3d::Identity();                            // (I + M^_a)^-1
+  Matrix3d A_g = Matrix3d::Identity();                            // (I + M^_g)^-1
+};
+
+/// The averages of a single point (instantaneous F).
+DynamicsAverages averages_at(const LinearizationPoint& p);
+
+/// Point of an INS state and the corrected increment over dt.
+LinearizationPoint linearization_point(const NavState& ins, const ImuIncrement& corrected, double dt,
+                                       const Matrix3d& A_a, const Matrix3d& A_g);
+
+/// F23: gravity gradient d g_b_e / d r_eb_e [1/s^2] of the chosen model.
+Matrix3d gravity_gradient_model(const Vector3d& r_eb_e, GravityGradient model);
+
+/// Continuous-time F (N x N) from averages (see the header comment).
+template <int N>
+SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& imu, GravityGradient gravity);
+
+/// Continuous-time F at a point.
+template <int N>
+SquareMatrix<N> error_dynamics(const LinearizationPoint& p, const ImuNoiseModel& imu,
+                               GravityGradient gravity = GravityGradient::full) {
+  return error_dynamics<N>(averages_at(p), imu, gravity);
+}
+
+/// Qc = G Qw G^T (N x N), the state-space noise PSD matrix at attitude C_b_e.
+template <int N>
+SquareMatrix<N> noise_density(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
+                              const ImuNoiseModel& imu);
+
+/// A [I, diag(u), offdiag(u)] truncated to K = 3, 6 or 12 columns: the
+/// Jacobian of the corrected measurement error of one triad with respect to
+/// its K residual states (columns in the order b, s, m of error_state.hpp).
+template <int K>
+Eigen::Matrix<double, 3, K> sensor_error_matrix(const Matrix3d& A, const Vector3d& u) {
+  static_assert(K == 3 || K == 6 || K == 12, "3, 6 or 12 states per triad");
+  Eigen::Matrix<double, 3, K> J;
+  J.template leftCols<3>() = A;
+  if constexpr (K >= 6) {
+    for (int j = 0; j < 3; ++j) J.col(3 + j) = A.col(j) * u(j);
+  }
+  if constexpr (K >= 12) {
+    for (int k = 0; k < 6; ++k) J.col(6 + k) = A.col(offdiag_row[k]) * u(offdiag_col[k]);
+  }
+  return J;
+}
+
+/// Index in the N-state vector of the c-th of the K states of a triad
+/// (accelerometer: ba, sa, ma; gyro: bg, sg, mg).
+constexpr int accel_state_index(int c) { return c < 3 ? ix::ba + c : (c < 6 ? ix::sa + c - 3 : ix::ma + c - 6); }
+constexpr int gyro_state_index(int c) { return c < 3 ? ix::bg + c : (c < 6 ? ix::sg + c - 3 : ix::mg + c - 6); }
+
+/// Propagates the APPLIED bias estimate with the model's deterministic
+/// dynamics over dt: b^ <- exp(-dt / tau) b^ for Gauss-Markov biases,
+/// unchanged for random walks. This keeps the residual state consistent with
+/// x' = -x / tau when the truth decays the same way (closed loop: otherwise the
+/// held estimate would become a residual the model does not describe).
+ImuErrorEstimate propagate_applied_estimate(const ImuErrorEstimate& applied, const ImuNoiseModel& imu, double dt);
+
+/// Integrates, over the IMU intervals of a covariance block, the quantities F
+/// is linear in (trapezoidal in the attitude, constant f^ and w^ per interval).
+/// N = 15 accumulates only what the bias states need.
+template <int N>
+class DynamicsAccumulator {
+ public:
+  void reset() {
+    int_C_.setZero();
+    int_f_.setZero();
+    if constexpr (N > 15) {
+      int_Cf_.setZero();
+      int_Cw_.setZero();
+    }
+    time_ = 0.0;
+    steps_ = 0;
+  }
+  /// One IMU interval of length dt: attitude at its start and end, corrected f^ and w^.
+  void add(const Matrix3d& C_b_e_old, const Matrix3d& C_b_e_new, const Vector3d& f_ib_b, const Vector3d& w_ib_b,
+           double dt) {
+    const Matrix3d C_dt = (0.5 * dt) * (C_b_e_old + C_b_e_new);
+    int_C_ += C_dt;
+    int_f_.noalias() += C_dt * f_ib_b;
+    if constexpr (N > 15) {
+      for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j) {
+          int_Cf_.col(3 * k + j) += C_dt.col(k) * f_ib_b(j);
+          int_Cw_.col(3 * k + j) += C_dt.col(k) * w_ib_b(j);
+        }
+    } else {
+      (void)w_ib_b;
+    }
+    time_ += dt;
+    ++steps_;
+  }
+  double time() const { return time_; }  // [s]
+  int steps() const { return steps_; }
+  /// Averages over the block (requires time() > 0).
+  DynamicsAverages mean(const Vector3d& r_eb_e, const Matrix3d& A_a, const Matrix3d& A_g) const {
+    DynamicsAverages m;
+    const double inv_T = 1.0 / time_;
+    m.C_b_e = int_C_ * inv_T;
+    m.f_ib_e = int_f_ * inv_T;
+    if constexpr (N > 15) {
+      m.Cf = int_Cf_ * inv_T;
+      m.Cw = int_Cw_ * inv_T;
+    }
+    m.r_eb_e = r_eb_e;
+    m.A_a = A_a;
+    m.A_g = A_g;
+    return m;
+  }
+
+ private:
+  Matrix3d int_C_ = Matrix3d::Zero();
+  Vector3d int_f_ = Vector3d::Zero();
+  Eigen::Matrix<double, 3, 9> int_Cf_ = Eigen::Matrix<double, 3, 9>::Zero();
+  Eigen::Matrix<double, 3, 9> int_Cw_ = Eigen::Matrix<double, 3, 9>::Zero();
+  double time_ = 0.0;
+  int steps_ = 0;
+};
+
+// ---------------------------------------------------------------------------
+// Discretization (generic fixed sizes: also used by the scalar and 2-state tests)
+
+template <int N>
+struct DiscreteModel {
+  SquareMatrix<N> Phi;  // state transition over dt
+  SquareMatrix<N> Q;    // discrete process-noise covariance over dt
+};
+
+/// exp(A) for a fixed-size matrix: scaling and squaring with a Taylor series
+/// (||A / 2^s||_1 <= 1/2, terms until they fall below 1e-17 of the sum, at
+/// most 30: truncation below double rounding). No heap allocation.
+template <int M>
+SquareMatrix<M> expm(const SquareMatrix<M>& A) {
+  const double norm = A.cwiseAbs().colwise().sum().maxCoeff();  // ||A||_1
+  int s = 0;
+  if (norm > 0.5) {
+    int e = 0;
+    std::frexp(norm / 0.5, &e);  // norm / 0.5 = m 2^e, m in [0.5, 1)
+    s = e;
+  }
+  const SquareMatrix<M> X = A * std::ldexp(1.0, -s);
+  SquareMatrix<M> E = SquareMatrix<M>::Identity() + X;
+  SquareMatrix<M> term = X;
+  SquareMatrix<M> next;
+  for (int k = 2; k <= 30; ++k) {
+    next.noalias() = term * X;
+    term = next / static_cast<double>(k);
+    E += term;
+    if (term.cwiseAbs().colwise().sum().maxCoeff() <= 1e-17 * E.cwiseAbs().colwise().sum().maxCoeff()) break;
+  }
+  for (int i = 0; i < s; ++i) {
+    next.noalias() = E * E;
+    E = next;
+  }
+  return E;
+}
+
+/// Seed (29): Q = 1/2 [Phi Qc Phi^T + Qc] dt, Qc = G Q(t) G^T (trapezoidal in
+/// the noise input, white noise, G constant over dt).
+template <int N>
+SquareMatrix<N> trapezoidal_noise(const SquareMatrix<N>& Phi, const SquareMatrix<N>& Qc, double dt) {
+  SquareMatrix<N> Q;
+  Q.noalias() = Phi * Qc * Phi.transpose();
+  Q += Qc;
+  Q *= 0.5 * dt;
+  return Q;
+}
+
+/// Van Loan (1978): exp([[-F, Qc], [0, F^T]] dt) = [[., B12], [0, B22]],
+/// Phi = B22^T, Q = Phi B12. Exact for constant F and Qc over dt.
+template <int N>
+DiscreteModel<N> van_loan(const SquareMatrix<N>& F, const SquareMatrix<N>& Qc, double dt) {
+  SquareMatrix<2 * N> A = SquareMatrix<2 * N>::Zero();
+  A.template topLeftCorner<N, N>() = -F * dt;
+  A.template topRightCorner<N, N>() = Qc * dt;
+  A.template bottomRightCorner<N, N>() = F.transpose() * dt;
+  const SquareMatrix<2 * N> B = expm<2 * N>(A);
+  DiscreteModel<N> d;
+  d.Phi = B.template bottomRightCorner<N, N>().transpose();
+  d.Q.noalias() = d.Phi * B.template topRightCorner<N, N>();
+  d.Q = d.Q.template selfadjointView<Eigen::Upper>();
+  return d;
+}
+
+/// Phi and Q over dt for constant F and Qc by the chosen method.
+template <int N>
+DiscreteModel<N> discretize(const SquareMatrix<N>& F, const SquareMatrix<N>& Qc, double dt, Discretization method) {
+  if (method == Discretization::van_loan) return van_loan<N>(F, Qc, dt);
+  DiscreteModel<N> d;
+  if (method == Discretization::first_order) {
+    d.Phi = SquareMatrix<N>::Identity() + F * dt;  // seed (27)
+    d.Q = Qc * dt;                                 // seed (28)
+  } else {                                         // trapezoidal
+    const SquareMatrix<N> Fdt = F * dt;
+    d.Phi = SquareMatrix<N>::Identity() + Fdt;
+    d.Phi.noalias() += 0.5 * (Fdt * Fdt);        // second-order Taylor of exp(F dt)
+    d.Q = trapezoidal_noise<N>(d.Phi, Qc, dt);   // seed (29)
+  }
+  return d;
+}
+
+extern template SquareMatrix<15> error_dynamics<15>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
+extern template SquareMatrix<21> error_dynamics<21>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
+extern template SquareMatrix<33> error_dynamics<33>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
+extern template SquareMatrix<15> noise_density<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
+                                                   const ImuNoiseModel&);
+extern template SquareMatrix<21> noise_density<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
+                                                   const ImuNoiseModel&);
+extern template SquareMatrix<33> noise_density<33>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
+                                                   const ImuNoiseModel&);
+
+}  // namespace navmc::nav

@@ -1,0 +1,3 @@
+# expect: must be a map
+- just
+- a list

@@ -1,0 +1,599 @@
+// Navigation-error definition, GNSS measurement Jacobians, and the INS/GNSS
+// filter on a stationary IMU built in the test (no sim/ code).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "nav/core/constants.hpp"
+#include "nav/core/earth.hpp"
+#include "nav/core/rotation.hpp"
+#include "nav/filter/ins_gnss_filter.hpp"
+#include "nav/gnss/loosely_coupled.hpp"
+#include "nav/ins/error_model.hpp"
+#include "nav/ins/error_state.hpp"
+#include "nav/ins/mechanization.hpp"
+#include "support/numerical_jacobian.hpp"
+
+// ---------------------------------------------------------------------------
+// Allocation counter: every malloc / calloc / realloc of the process passes
+// through here (glibc lets the executable interpose them; the real allocator
+// is glibc's __libc_* entry). Counting is on only inside the measured loop.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define NAVMC_COUNT_ALLOCATIONS 1
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+extern "C" void* malloc(std::size_t n) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(std::size_t n, std::size_t s) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, s);
+}
+extern "C" void* realloc(void* p, std::size_t n) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+#endif
+
+namespace navmc::nav {
+namespace {
+
+using units::deg;
+template <int N>
+using Vec = Eigen::Matrix<double, N, 1>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+NavState state_at(double lat, double lon, double h, const Vector3d& rpy, const Vector3d& v_eb_n) {
+  NavState s;
+  s.r_eb_e = geodetic_to_ecef({lat, lon, h});
+  const Matrix3d C_n_e = C_e_n(lat, lon).transpose();
+  s.C_b_e = C_n_e * euler_to_dcm(rpy);
+  s.v_eb_e = C_n_e * v_eb_n;
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+// Navigation-error sign and round trip
+
+TEST(NavError, SignConventionAndRoundTrip) {
+  const NavState ref = state_at(51.0 * deg, -1.0 * deg, 80.0, Vector3d(3.0, -2.0, 135.0) * deg, Vector3d(20, 5, -1));
+  const Vector3d dpsi(2e-3, -1e-3, 4e-3), dv(0.3, -0.2, 0.1), dr(5.0, -7.0, 3.0);
+  NavState est;
+  est.C_b_e = exp_so3(dpsi) * ref.C_b_e;  // C_est = (I + [dpsi x]) C_true to first order
+  est.v_eb_e = ref.v_eb_e + dv;
+  est.r_eb_e = ref.r_eb_e + dr;
+  const NavError dx = nav_error(est, ref);
+  EXPECT_LT((dx.segment<3>(ix::att) - dpsi).norm(), 1e-15);
+  EXPECT_LT((dx.segment<3>(ix::vel) - dv).norm(), 1e-13);
+  EXPECT_LT((dx.segment<3>(ix::pos) - dr).norm(), 1e-8);  // eps |r| = 1e-9 m
+  // First-order form of the attitude definition.
+  const Matrix3d first_order = (Matrix3d::Identity() + skew(dpsi)) * ref.C_b_e;
+  EXPECT_LT((est.C_b_e - first_order).cwiseAbs().maxCoeff(), dpsi.squaredNorm());
+  // remove_nav_error(est, nav_error(est, ref)) == ref up to rounding.
+  const NavState back = remove_nav_error(est, dx);
+  EXPECT_LT((back.C_b_e - ref.C_b_e).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((back.v_eb_e - ref.v_eb_e).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((back.r_eb_e - ref.r_eb_e).cwiseAbs().maxCoeff(), 2e-9);
+  // And the other way: nav_error(est, remove_nav_error(est, dx)) == dx, large angles included.
+  for (const double scale : {1e-9, 1e-3, 1.0, 3.0}) {
+    NavError d;
+    d << Vector3d(0.2, -0.5, 0.8).normalized() * scale, dv, dr;
+    const NavError d2 = nav_error(est, remove_nav_error(est, d));
+    EXPECT_LT((d2.segment<3>(ix::att) - d.segment<3>(ix::att)).norm(), 1e-14 * std::max(1.0, scale)) << scale;
+    EXPECT_LT((d2.tail<6>() - d.tail<6>()).norm(), 2e-9) << scale;
+  }
+}
+
+TEST(SensorCorrection, InvertsTheSensorModel) {
+  // seed (4): measured = b dt + (I + M) true, no noise; correct_increment returns the truth.
+  ImuErrorEstimate e;
+  e.b_a = Vector3d(9e-3, -1.3e-2, 8e-3);
+  e.b_g = Vector3d(-4e-5, 6e-5, -4e-5);
+  e.M_a << 5e-2, -1.5e-2, 1e-2, -7.5e-3, -6e-2, 1.25e-2, -1.25e-2, 5e-3, 2e-2;
+  e.M_g << 4e-2, -1.4e-2, 1.25e-2, 0.0, -3e-2, -7.5e-3, 0.0, 0.0, -1.75e-2;
+  const double dt = 0.01;
+  ImuIncrement truth;
+  truth.dv_ib_b = Vector3d(0.02, -0.03, -0.098);
+  truth.dtheta_ib_b = Vector3d(1e-3, -2e-3, 5e-4);
+  ImuIncrement meas;
+  meas.dv_ib_b = e.b_a * dt + (Matrix3d::Identity() + e.M_a) * truth.dv_ib_b;
+  meas.dtheta_ib_b = e.b_g * dt + (Matrix3d::Identity() + e.M_g) * truth.dtheta_ib_b;
+  const ImuIncrement c = correct_increment(meas, e, dt);
+  // Rounding only: a few eps of the increments.
+  EXPECT_LT((c.dv_ib_b - truth.dv_ib_b).norm(), 8.0 * 2.2e-16 * truth.dv_ib_b.norm());
+  EXPECT_LT((c.dtheta_ib_b - truth.dtheta_ib_b).norm(), 8.0 * 2.2e-16 * truth.dtheta_ib_b.norm());
+  // First-order form quoted in error_state.hpp: f^ = f~ - b^ - M^ f~ + O(M^2).
+  const Vector3d lin = meas.dv_ib_b - e.b_a * dt - e.M_a * meas.dv_ib_b;
+  EXPECT_LT((c.dv_ib_b - lin).norm(), 2.0 * e.M_a.squaredNorm() * meas.dv_ib_b.norm());
+}
+
+TEST(SensorStates, AddSensorStatesLayout) {
+  Vec<33> x;
+  for (int i = 0; i < 33; ++i) x(i) = 1.0 + i;
+  const ImuErrorEstimate e = add_sensor_states<33>(ImuErrorEstimate{}, x);
+  EXPECT_EQ(e.b_a, Vector3d(10, 11, 12));
+  EXPECT_EQ(e.b_g, Vector3d(13, 14, 15));
+  EXPECT_EQ(e.M_a.diagonal(), Vector3d(16, 17, 18));
+  EXPECT_EQ(e.M_g.diagonal(), Vector3d(19, 20, 21));
+  Matrix3d Ma;  // off-diagonal row-major (0,1),(0,2),(1,0),(1,2),(2,0),(2,1) = 22..27
+  Ma << 16, 22, 23, 24, 17, 25, 26, 27, 18;
+  EXPECT_EQ(e.M_a, Ma);
+  EXPECT_EQ(e.M_g(2, 1), 33.0);
+  const ImuErrorEstimate e15 = add_sensor_states<15>(ImuErrorEstimate{}, Vec<15>(x.head<15>()));
+  EXPECT_EQ(e15.M_a, Matrix3d::Zero());
+}
+
+// ---------------------------------------------------------------------------
+// Measurement Jacobians against central differences through nav_error /
+// remove_nav_error and add_sensor_states (the truth is built from the
+// estimate and the error state exactly as the filter's feedback does).
+
+template <int N>
+Vec<N> measurement_steps() {
+  Vec<N> h;
+  // Attitude 1e-3 rad: third-order terms (1e-3)^2 / 6 ~ 2e-7 relative, while
+  // position rounding (eps |r| = 1.4e-9 m) stays below 1e-6 of the response
+  // |C l| * 2e-3 m.
+  h.template segment<3>(ix::att).setConstant(1e-3);
+  h.template segment<3>(ix::vel).setConstant(0.1);
+  h.template segment<3>(ix::pos).setConstant(10.0);
+  h.template segment<3>(ix::ba).setConstant(1e-3);
+  h.template segment<3>(ix::bg).setConstant(1e-5);
+  for (int i = 15; i < N; ++i) h(i) = 1e-4;
+  return h;
+}
+
+std::vector<int> block_starts(int N) {
+  std::vector<int> b = {0, 3, 6, 9, 12, 15};
+  if (N >= 21) b.insert(b.end(), {18, 21});
+  if (N >= 33) b.insert(b.end(), {27, 33});
+  return b;
+}
+
+template <int M, int N>
+void expect_H_matches(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, N>& Hn,
+                      const std::string& what) {
+  const std::vector<int> cb = block_starts(N);
+  for (int r0 = 0; r0 < M; r0 += 3)
+    for (size_t bj = 0; bj + 1 < cb.size(); ++bj) {
+      const int c0 = cb[bj], nc = cb[bj + 1] - cb[bj];
+      const Eigen::MatrixXd Ha = H.block(r0, c0, 3, nc), Hb = Hn.block(r0, c0, 3, nc);
+      if (Ha.norm() > 0.0) {
+        EXPECT_LT((Hb - Ha).norm() / Ha.norm(), 1e-5) << what << " block (" << r0 << "," << c0 << ")\n"
+                                                      << Ha << "\nnumerical\n"
+                                                      << Hb;
+      } else {
+        EXPECT_LT(Hb.cwiseAbs().maxCoeff(), 1e-9) << what << " zero block (" << r0 << "," << c0 << ")\n" << Hb;
+      }
+    }
+}
+
+struct HCase {
+  std::string name;
+  NavState est;
+  Vector3d w_meas;  // raw angular rate [rad/s]
+  ImuErrorEstimate applied;
+};
+
+std::vector<HCase> h_cases() {
+  std::vector<HCase> cs;
+  {
+    HCase c;
+    c.name = "stationary";
+    c.est = state_at(45.0 * deg, 0.0, 0.0, Vector3d(0.0, 0.0, 30.0) * deg, Vector3d::Zero());
+    c.w_meas = c.est.C_b_e.transpose() * omega_ie_e();
+    cs.push_back(c);
+  }
+  {
+    HCase c;
+    c.name = "turning_250mps_with_estimate";
+    c.est = state_at(-20.0 * deg, 150.0 * deg, 9000.0, Vector3d(25.0, 5.0, 80.0) * deg, Vector3d(50, 240, -2));
+    c.w_meas = Vector3d(0.3, -0.2, 0.5);
+    c.applied.b_g = Vector3d(1e-4, -2e-4, 5e-5);
+    c.applied.M_g << 4e-2, -1.4e-2, 1.25e-2, 0.0, -3e-2, -7.5e-3, 0.0, 0.0, -1.75e-2;
+    cs.push_back(c);
+  }
+  return cs;
+}
+
+template <int N>
+void check_measurement_jacobians() {
+  const Vector3d l_ba_b(1.2, -0.4, -0.9);
+  const Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Identity();
+  for (const HCase& c : h_cases()) {
+    const Matrix3d A_g = sensor_correction_matrix(c.applied.M_g);
+    const Vector3d w_hat = A_g * (c.w_meas - c.applied.b_g);
+    auto truth_of = [&](const Vec<N>& dx, Vector3d* w_true) {
+      const ImuErrorEstimate ts = add_sensor_states<N>(c.applied, dx);
+      *w_true = sensor_correction_matrix(ts.M_g) * (c.w_meas - ts.b_g);
+      return remove_nav_error(c.est, dx.template head<9>());
+    };
+    auto z_pos = [&](const Vec<N>& dx) -> Vector3d {
+      Vector3d w;
+      const NavState t = truth_of(dx, &w);
+      return position_measurement<N>(c.est, l_ba_b, antenna_position(t, l_ba_b), Matrix3d::Identity()).z;
+    };
+    auto z_pv = [&](const Vec<N>& dx) -> Vec6 {
+      Vector3d w;
+      const NavState t = truth_of(dx, &w);
+      return position_velocity_measurement<N>(c.est, w_hat, A_g, l_ba_b, antenna_position(t, l_ba_b),
+                                              antenna_velocity(t, w, l_ba_b), R6)
+          .z;
+    };
+    const Vec<N> zero = Vec<N>::Zero();
+    // At the truth = estimate the innovation is zero (rounding of |r| = 6.4e6 m: eps |r| = 1.4e-9 m).
+    EXPECT_LT(z_pv(zero).norm(), 1e-8);
+    const auto mp = position_measurement<N>(c.est, l_ba_b, Vector3d::Zero(), Matrix3d::Identity());
+    const auto mpv =
+        position_velocity_measurement<N>(c.est, w_hat, A_g, l_ba_b, Vector3d::Zero(), Vector3d::Zero(), R6);
+    const Eigen::Matrix<double, 3, N> Hp = test::numerical_jacobian<3, N>(z_pos, zero, measurement_steps<N>());
+    const Eigen::Matrix<double, 6, N> Hpv = test::numerical_jacobian<6, N>(z_pv, zero, measurement_steps<N>());
+    const std::string what = "N=" + std::to_string(N) + " " + c.name;
+    expect_H_matches<3, N>(mp.H, Hp, what + " position");
+    expect_H_matches<6, N>(mpv.H, Hpv, what + " position+velocity");
+    EXPECT_EQ(mpv.H.template topRows<3>(), mp.H);
+    EXPECT_EQ(mpv.R, R6);
+    if (c.name == "stationary") {
+      // Groves' attitude block [(C^ (w^ x l) - Omega_ie C^ l) x] misses [(C^ l) x] Omega_ie,
+      // which is as large as the block itself for a stationary IMU.
+      const Vector3d l_e = c.est.C_b_e * l_ba_b;
+      const Matrix3d groves = skew(c.est.C_b_e * w_hat.cross(l_ba_b) - Omega_ie_e() * l_e);
+      const Matrix3d Hn = Hpv.template block<3, 3>(3, ix::att);
+      EXPECT_GT((groves - Hn).norm() / Hn.norm(), 0.1);
+    }
+  }
+}
+
+TEST(LooselyCoupled, JacobiansMatchCentralDifferences15) { check_measurement_jacobians<15>(); }
+TEST(LooselyCoupled, JacobiansMatchCentralDifferences21) { check_measurement_jacobians<21>(); }
+TEST(LooselyCoupled, JacobiansMatchCentralDifferences33) { check_measurement_jacobians<33>(); }
+
+// ---------------------------------------------------------------------------
+// Stationary IMU built here: body fixed to the Earth at 45 deg, heading 30 deg.
+// The increments invert the mechanization exactly: dtheta = C_e_b omega_ie dt
+// (so C_{e-}^{e+} C exp(dtheta) = C) and dv solves C_bbar dv = -g dt (so the
+// velocity stays zero); f ~ -C_e_b g, w = C_e_b omega_ie.
+
+struct Stationary {
+  NavState truth;
+  ImuIncrement inc;  // true increments over dt
+  double dt;
+};
+
+Stationary stationary(double dt) {
+  Stationary s;
+  s.dt = dt;
+  s.truth = state_at(45.0 * deg, 7.0 * deg, 120.0, Vector3d(0.0, 0.0, 30.0) * deg, Vector3d::Zero());
+  s.inc.dtheta_ib_b = s.truth.C_b_e.transpose() * omega_ie_e() * dt;
+  const Matrix3d C_bbar_e = average_attitude(s.truth.C_b_e, s.inc.dtheta_ib_b, dt);
+  s.inc.dv_ib_b = C_bbar_e.partialPivLu().solve(-gravity_ecef(s.truth.r_eb_e) * dt);
+  return s;
+}
+
+TEST(StationaryImu, IncrementsKeepTheMechanizationAtRest) {
+  const Stationary s = stationary(0.01);
+  NavState x = s.truth;
+  for (int k = 0; k < 10000; ++k) x = mechanize(x, s.inc, s.dt);
+  EXPECT_LT((x.r_eb_e - s.truth.r_eb_e).norm(), 1e-6);
+  EXPECT_LT(x.v_eb_e.norm(), 1e-8);
+  EXPECT_LT(log_so3(x.C_b_e * s.truth.C_b_e.transpose()).norm(), 1e-12);
+  // f ~ -C_e_b g to the order of the interval-average attitude correction.
+  EXPECT_LT((s.inc.dv_ib_b / s.dt + s.truth.C_b_e.transpose() * gravity_ecef(s.truth.r_eb_e)).norm(), 1e-9);
+}
+
+struct FilterSetup {
+  FilterConfig config;
+  Eigen::Matrix<double, 15, 15> P0;
+};
+
+FilterSetup bias_setup(Architecture a) {
+  FilterSetup s;
+  s.config.architecture = a;
+  s.config.states = StateSet::biases;
+  s.config.discretization = Discretization::first_order;
+  s.config.covariance_interval = 10;
+  s.config.lever_arm_b = Vector3d(0.5, 0.2, -1.0);
+  s.config.imu.accel_noise.setConstant(1e-4);   // [m/s/sqrt(s)]
+  s.config.imu.gyro_noise.setConstant(1e-6);    // [rad/sqrt(s)]
+  s.config.imu.accel_bias_psd.setConstant(1e-12);
+  s.config.imu.gyro_bias_psd.setConstant(1e-18);
+  Vec<15> sd;
+  sd << Vector3d::Constant(1e-4), Vector3d::Constant(0.01), Vector3d::Constant(1.0), Vector3d::Constant(1e-2),
+      Vector3d::Constant(1e-5);
+  s.P0 = sd.cwiseAbs2().asDiagonal();
+  return s;
+}
+
+struct BiasRunResult {
+  Vector3d b_est, b_sigma, b_sigma0;
+  Vector3d r_err, r_sigma;
+  int rejected;
+  bool healthy;
+};
+
+// 300 s at 100 Hz with a constant accelerometer bias, 1 Hz exact antenna fixes (sigma 1 cm).
+BiasRunResult run_bias_case(Architecture a, const Vector3d& b_true) {
+  const Stationary s = stationary(0.01);
+  const FilterSetup fs = bias_setup(a);
+  InsGnssFilter<15> f(fs.config, s.truth, fs.P0);
+  ImuIncrement meas = s.inc;
+  meas.dv_ib_b += b_true * s.dt;  // seed (4) with b_a only
+  const Vector3d r_ant = antenna_position(s.truth, fs.config.lever_arm_b);
+  const Matrix3d R = 1e-4 * Matrix3d::Identity();
+  for (int k = 1; k <= 30000; ++k) {
+    f.propagate(meas, s.dt);
+    if (k % 100 == 0) f.update_position(r_ant, R);
+  }
+  f.flush_covariance();
+  BiasRunResult out;
+  out.b_est = f.sensor_estimate().b_a;
+  out.b_sigma = f.P().block<3, 3>(ix::ba, ix::ba).diagonal().cwiseSqrt();
+  out.b_sigma0 = fs.P0.block<3, 3>(ix::ba, ix::ba).diagonal().cwiseSqrt();
+  out.r_err = f.solution().r_eb_e - s.truth.r_eb_e;
+  out.r_sigma = f.P().block<3, 3>(ix::pos, ix::pos).diagonal().cwiseSqrt();
+  out.rejected = f.rejected_updates();
+  out.healthy = f.healthy();
+  return out;
+}
+
+void expect_bias_converged(const BiasRunResult& r, const Vector3d& b_true, const char* what) {
+  std::printf("%s: b_true %s\n  b_est %.6e %.6e %.6e\n  sigma %.3e %.3e %.3e (sigma0 %.1e)\n  |r err| %.3e m\n",
+              what, "3e-3 -2e-3 4e-3 m/s^2", r.b_est.x(), r.b_est.y(), r.b_est.z(), r.b_sigma.x(), r.b_sigma.y(),
+              r.b_sigma.z(), r.b_sigma0.x(), r.r_err.norm());
+  EXPECT_TRUE(r.healthy) << what;
+  EXPECT_EQ(r.rejected, 0) << what;
+  for (int i = 0; i < 3; ++i) {
+    const double e = r.b_est(i) - b_true(i);
+    EXPECT_LT(std::abs(e), 3.0 * r.b_sigma(i)) << what << " axis " << i;  // within 3 sigma of the filter's own P
+    EXPECT_LT(std::abs(e), 0.2 * std::abs(b_true(i))) << what << " axis " << i;  // and moved towards the truth
+    EXPECT_LT(std::abs(r.r_err(i)), 3.0 * r.r_sigma(i)) << what << " position axis " << i;
+  }
+  // Stationary and level (roll = pitch = 0): body z is vertical, and the
+  // vertical bias is observable from position alone; its sigma collapses.
+  EXPECT_LT(r.b_sigma.z(), 1e-2 * r.b_sigma0.z()) << what;
+  // A horizontal bias is indistinguishable from a tilt (f error g * tilt), so
+  // the filter splits it by the priors: with sigma_b0 = 1e-2 m/s^2 and
+  // g sigma_tilt0 = g * 1e-4 rad, the bias sigma tends to
+  // (sigma_b0^-2 + (g sigma_tilt0)^-2)^-1/2 and the estimate keeps the fraction
+  // (g sigma_tilt0)^2 / (sigma_b0^2 + (g sigma_tilt0)^2) of the true bias as error.
+  const double g = gravity_ecef(geodetic_to_ecef({45.0 * deg, 7.0 * deg, 120.0})).norm();
+  const double gs = g * 1e-4, sb = r.b_sigma0.x();
+  const double sigma_h = 1.0 / std::sqrt(1.0 / (sb * sb) + 1.0 / (gs * gs));
+  const double fraction = gs * gs / (sb * sb + gs * gs);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(r.b_sigma(i) / sigma_h, 1.0, 0.05) << what << " axis " << i;
+    EXPECT_NEAR((b_true(i) - r.b_est(i)) / (fraction * b_true(i)), 1.0, 0.1) << what << " axis " << i;
+  }
+}
+
+TEST(InsGnssFilter, ClosedLoopEstimatesAccelerometerBiasStationary) {
+  const Vector3d b_true(3e-3, -2e-3, 4e-3);
+  expect_bias_converged(run_bias_case(Architecture::closed_loop, b_true), b_true, "closed loop");
+}
+
+TEST(InsGnssFilter, OpenLoopEstimatesAccelerometerBiasStationary) {
+  const Vector3d b_true(3e-3, -2e-3, 4e-3);
+  expect_bias_converged(run_bias_case(Architecture::open_loop, b_true), b_true, "open loop");
+}
+
+// With F and Qc constant (stationary), Van Loan is exact and the block
+// machinery must not matter: exp(F k dt) = exp(F dt)^k, and the block Q
+// equals the accumulated per-step Q.
+TEST(InsGnssFilter, CovarianceIntervalIsExactForConstantDynamics) {
+  const Stationary s = stationary(0.01);
+  FilterSetup fs = bias_setup(Architecture::closed_loop);
+  fs.config.discretization = Discretization::van_loan;
+  fs.config.covariance_interval = 1;
+  InsGnssFilter<15> f1(fs.config, s.truth, fs.P0);
+  fs.config.covariance_interval = 50;
+  InsGnssFilter<15> f50(fs.config, s.truth, fs.P0);
+  fs.config.covariance_interval = 1000;  // longer than the run: only flushes by updates / flush_covariance
+  InsGnssFilter<15> fall(fs.config, s.truth, fs.P0);
+  const Vector3d r_ant = antenna_position(s.truth, fs.config.lever_arm_b);
+  for (int k = 1; k <= 2000; ++k) {
+    f1.propagate(s.inc, s.dt);
+    f50.propagate(s.inc, s.dt);
+    fall.propagate(s.inc, s.dt);
+    if (k % 300 == 0) {
+      f1.update_position(r_ant, Matrix3d::Identity());
+      f50.update_position(r_ant, Matrix3d::Identity());
+      fall.update_position(r_ant, Matrix3d::Identity());
+    }
+  }
+  f1.flush_covariance();
+  f50.flush_covariance();
+  fall.flush_covariance();
+  const double scale = f1.P().cwiseAbs().maxCoeff();
+  EXPECT_LT((f50.P() - f1.P()).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  EXPECT_LT((fall.P() - f1.P()).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  // Per element, relative to sqrt(P_ii P_jj).
+  const Vec<15> sd = f1.P().diagonal().cwiseSqrt();
+  const Eigen::Matrix<double, 15, 15> rel =
+      ((f50.P() - f1.P()).array() / (sd * sd.transpose()).array()).matrix();
+  EXPECT_LT(rel.cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(InsGnssFilter, GateRejectsOutlierAndCounts) {
+  const Stationary s = stationary(0.01);
+  FilterSetup fs = bias_setup(Architecture::closed_loop);
+  fs.config.gate_threshold = 16.27;  // chi-square 3 dof, 0.999 quantile (caller's choice)
+  InsGnssFilter<15> f(fs.config, s.truth, fs.P0);
+  for (int k = 0; k < 100; ++k) f.propagate(s.inc, s.dt);
+  const Vector3d r_ant = antenna_position(s.truth, fs.config.lever_arm_b);
+  const Eigen::Matrix<double, 15, 15> P_before = [&] {
+    f.flush_covariance();
+    return f.P();
+  }();
+  const UpdateResult bad = f.update_position(r_ant + Vector3d(100.0, 0.0, 0.0), Matrix3d::Identity());
+  EXPECT_FALSE(bad.accepted);
+  EXPECT_EQ(bad.dim, 3);
+  EXPECT_GT(bad.nis, 16.27);
+  EXPECT_EQ(f.rejected_updates(), 1);
+  EXPECT_EQ(f.P(), P_before);
+  const UpdateResult good = f.update_position(r_ant, Matrix3d::Identity());
+  EXPECT_TRUE(good.accepted);
+  EXPECT_LT(good.nis, 1e-6);
+  EXPECT_EQ(f.rejected_updates(), 1);
+  // NIS = v^T S^-1 v of the reported innovation and S.
+  const Vector3d v = bad.innovation.head<3>();
+  const Matrix3d S = bad.S.topLeftCorner<3, 3>();
+  EXPECT_NEAR(bad.nis, v.dot(S.inverse() * v), 1e-9 * bad.nis);
+}
+
+TEST(InsGnssFilter, PositionVelocityUpdateClosedLoopStationary) {
+  const Stationary s = stationary(0.01);
+  FilterSetup fs = bias_setup(Architecture::closed_loop);
+  InsGnssFilter<15> f(fs.config, s.truth, fs.P0);
+  const Vector3d b_true(3e-3, -2e-3, 4e-3);
+  ImuIncrement meas = s.inc;
+  meas.dv_ib_b += b_true * s.dt;
+  const Vector3d r_ant = antenna_position(s.truth, fs.config.lever_arm_b);
+  const Vector3d v_ant = antenna_velocity(s.truth, s.inc.dtheta_ib_b / s.dt, fs.config.lever_arm_b);
+  Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Identity();
+  R.topLeftCorner<3, 3>() *= 1e-4;
+  R.bottomRightCorner<3, 3>() *= 1e-6;
+  for (int k = 1; k <= 12000; ++k) {
+    f.propagate(meas, s.dt);
+    if (k % 100 == 0) {
+      const UpdateResult u = f.update_position_velocity(r_ant, v_ant, R);
+      ASSERT_TRUE(u.accepted);
+      ASSERT_EQ(u.dim, 6);
+    }
+  }
+  EXPECT_TRUE(f.healthy());
+  const Vector3d e = f.sensor_estimate().b_a - b_true;
+  const Vector3d sd = f.P().block<3, 3>(ix::ba, ix::ba).diagonal().cwiseSqrt();
+  for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(e(i)), 3.0 * sd(i)) << i;
+  EXPECT_LT(std::abs(e.z()), 0.01 * b_true.z());
+  // Closed loop: x is reset, the INS is the solution, the estimate was fed back.
+  EXPECT_EQ(f.x().norm(), 0.0);
+  EXPECT_EQ(f.applied_sensor_estimate().b_a, f.sensor_estimate().b_a);
+}
+
+TEST(InsGnssFilter, ConstructorValidates) {
+  const Stationary s = stationary(0.01);
+  FilterSetup fs = bias_setup(Architecture::closed_loop);
+  fs.config.states = StateSet::scale_factors;
+  EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, fs.P0)), std::invalid_argument);
+  fs.config.states = StateSet::biases;
+  fs.config.covariance_interval = 0;
+  EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, fs.P0)), std::invalid_argument);
+  fs.config.covariance_interval = 1;
+  Eigen::Matrix<double, 15, 15> P = fs.P0;
+  P(0, 0) = -1.0;
+  EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, P)), std::invalid_argument);
+  fs.config.imu.gyro_bias_model = BiasModel::gauss_markov;
+  fs.config.imu.gyro_bias_tau = -5.0;
+  EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, fs.P0)), std::invalid_argument);
+}
+
+// Gauss-Markov bias: the applied estimate decays with the model, exp(-T / tau).
+TEST(InsGnssFilter, GaussMarkovAppliedEstimateDecays) {
+  const Stationary s = stationary(0.01);
+  FilterSetup fs = bias_setup(Architecture::closed_loop);
+  fs.config.imu.accel_bias_model = BiasModel::gauss_markov;
+  fs.config.imu.accel_bias_tau = 50.0;
+  fs.config.imu.accel_bias_gm_sigma.setConstant(1e-2);
+  ImuErrorEstimate e0;
+  e0.b_a = Vector3d(1e-2, -2e-2, 3e-2);
+  InsGnssFilter<15> f(fs.config, s.truth, fs.P0, e0);
+  for (int k = 0; k < 1000; ++k) f.propagate(s.inc, s.dt);  // 10 s
+  EXPECT_LT((f.applied_sensor_estimate().b_a - e0.b_a * std::exp(-10.0 / 50.0)).norm(), 1e-15);
+  EXPECT_EQ(f.applied_sensor_estimate().b_g, e0.b_g);
+}
+
+// ---------------------------------------------------------------------------
+// The step loop and the updates allocate nothing.
+
+template <int N>
+long allocations_in_loop(Discretization d, Architecture a, int interval) {
+#if defined(NAVMC_COUNT_ALLOCATIONS)
+  const Stationary s = stationary(0.01);
+  FilterConfig cfg;
+  cfg.architecture = a;
+  cfg.states = state_set_of<N>();
+  cfg.discretization = d;
+  cfg.covariance_interval = interval;
+  cfg.lever_arm_b = Vector3d(0.5, 0.2, -1.0);
+  cfg.imu.accel_noise.setConstant(1e-4);
+  cfg.imu.gyro_noise.setConstant(1e-6);
+  cfg.gate_threshold = 1e6;
+  const Eigen::Matrix<double, N, N> P0 = 1e-4 * Eigen::Matrix<double, N, N>::Identity();
+  InsGnssFilter<N> f(cfg, s.truth, P0);
+  const Vector3d r_ant = antenna_position(s.truth, cfg.lever_arm_b);
+  const Vector3d v_ant = antenna_velocity(s.truth, s.inc.dtheta_ib_b / s.dt, cfg.lever_arm_b);
+  const Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Identity();
+  double sink = 0.0;
+  g_allocations.store(0);
+  g_counting.store(true);
+  for (int k = 1; k <= 500; ++k) {
+    f.propagate(s.inc, s.dt);
+    if (k % 100 == 0) sink += f.update_position(r_ant, Matrix3d::Identity()).nis;
+    if (k % 100 == 50) sink += f.update_position_velocity(r_ant, v_ant, R6).nis;
+  }
+  f.flush_covariance();
+  sink += f.solution().r_eb_e.x() + f.sensor_estimate().b_a.x() + (f.healthy() ? 1.0 : 0.0);
+  g_counting.store(false);
+  EXPECT_TRUE(std::isfinite(sink));
+  return g_allocations.load();
+#else
+  (void)d;
+  (void)a;
+  (void)interval;
+  return -1;
+#endif
+}
+
+TEST(InsGnssFilter, NoHeapAllocationInPropagateAndUpdate) {
+#if !defined(NAVMC_COUNT_ALLOCATIONS)
+  GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
+#else
+  // Self-check of the counter.
+  g_allocations.store(0);
+  g_counting.store(true);
+  void* volatile p = std::malloc(64);
+  g_counting.store(false);
+  std::free(p);
+  ASSERT_EQ(g_allocations.load(), 1);
+  EXPECT_EQ((allocations_in_loop<15>(Discretization::first_order, Architecture::closed_loop, 10)), 0);
+  EXPECT_EQ((allocations_in_loop<15>(Discretization::first_order, Architecture::open_loop, 1)), 0);
+  EXPECT_EQ((allocations_in_loop<21>(Discretization::trapezoidal, Architecture::closed_loop, 5)), 0);
+  EXPECT_EQ((allocations_in_loop<33>(Discretization::van_loan, Architecture::closed_loop, 20)), 0);
+#endif
+}
+
+// Not an assertion: the cost per IMU epoch for the record (Release build).
+TEST(InsGnssFilter, TimingPerEpochReport) {
+  const Stationary s = stationary(0.01);
+  for (const int k : {1, 10}) {
+    FilterSetup fs = bias_setup(Architecture::closed_loop);
+    fs.config.covariance_interval = k;
+    InsGnssFilter<15> f(fs.config, s.truth, fs.P0);
+    const int steps = 200000;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) f.propagate(s.inc, s.dt);
+    const auto t1 = std::chrono::steady_clock::now();
+    const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / steps;
+    std::printf("15 states, first_order, covariance every %d steps: %.0f ns per IMU epoch\n", k, ns);
+    RecordProperty("ns_per_epoch_k" + std::to_string(k), std::to_string(ns));
+    EXPECT_TRUE(f.healthy());
+  }
+}
+
+}  // namespace
+}  // namespace navmc::nav

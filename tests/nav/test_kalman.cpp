@@ -1,0 +1,161 @@
+// Kalman core against closed forms (CHECK_VALUES.md "Kalman filter closed
+// forms") and the Joseph form's numerical safety.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "nav/filter/kalman.hpp"
+#include "nav/ins/error_model.hpp"
+
+namespace navmc::nav {
+namespace {
+
+// Scalar random walk observed in noise, q = r = 1:
+// P- = (q + sqrt(q^2 + 4 q r)) / 2 = 1.6180339887, K = P+ = 0.6180339887.
+TEST(Kalman, ScalarRandomWalkRiccatiSteadyState) {
+  Eigen::Matrix<double, 1, 1> x = Eigen::Matrix<double, 1, 1>::Zero();
+  Eigen::Matrix<double, 1, 1> P = Eigen::Matrix<double, 1, 1>::Constant(100.0);
+  const Eigen::Matrix<double, 1, 1> Phi = Eigen::Matrix<double, 1, 1>::Identity();
+  const Eigen::Matrix<double, 1, 1> Q = Eigen::Matrix<double, 1, 1>::Constant(1.0);
+  const Eigen::Matrix<double, 1, 1> H = Eigen::Matrix<double, 1, 1>::Identity();
+  const Eigen::Matrix<double, 1, 1> R = Eigen::Matrix<double, 1, 1>::Constant(1.0);
+  double P_minus = 0.0, K = 0.0, P_plus = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    predict<1>(x, P, Phi, Q);
+    P_minus = P(0, 0);
+    const auto u = joseph_update<1, 1>(x, P, Eigen::Matrix<double, 1, 1>::Constant(std::sin(k)), H, R);
+    ASSERT_TRUE(u.accepted);
+    K = u.K(0, 0);
+    P_plus = P(0, 0);
+  }
+  EXPECT_NEAR(P_minus, 1.6180339887, 1e-10);
+  EXPECT_NEAR(K, 0.6180339887, 1e-10);
+  EXPECT_NEAR(P_plus, 0.6180339887, 1e-10);  // P+ = K r
+}
+
+// Position-velocity, white acceleration PSD q_c = 0.01, dt = 1, position
+// measured with r = 1, exact Q (Van Loan): steady P- = [[0.56394583,
+// 0.12505782], [., 0.05009481]], K = [0.36059166, 0.07996301].
+TEST(Kalman, PositionVelocitySteadyState) {
+  SquareMatrix<2> F;
+  F << 0.0, 1.0, 0.0, 0.0;
+  SquareMatrix<2> Qc = SquareMatrix<2>::Zero();
+  Qc(1, 1) = 0.01;
+  const DiscreteModel<2> d = discretize<2>(F, Qc, 1.0, Discretization::van_loan);
+  SquareMatrix<2> Q_expected;
+  Q_expected << 1.0 / 3.0, 0.5, 0.5, 1.0;
+  EXPECT_LT((d.Q - 0.01 * Q_expected).cwiseAbs().maxCoeff(), 1e-16);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  SquareMatrix<2> P = 10.0 * SquareMatrix<2>::Identity();
+  const Eigen::Matrix<double, 1, 2> H(1.0, 0.0);
+  const Eigen::Matrix<double, 1, 1> R = Eigen::Matrix<double, 1, 1>::Constant(1.0);
+  SquareMatrix<2> P_minus;
+  Eigen::Vector2d K;
+  for (int k = 0; k < 500; ++k) {
+    predict<2>(x, P, d.Phi, d.Q);
+    P_minus = P;
+    const auto u = joseph_update<2, 1>(x, P, Eigen::Matrix<double, 1, 1>::Constant(0.1 * k), H, R);
+    K = u.K;
+  }
+  EXPECT_NEAR(P_minus(0, 0), 0.56394583, 1e-8);
+  EXPECT_NEAR(P_minus(0, 1), 0.12505782, 1e-8);
+  EXPECT_NEAR(P_minus(1, 0), 0.12505782, 1e-8);
+  EXPECT_NEAR(P_minus(1, 1), 0.05009481, 1e-8);
+  EXPECT_NEAR(K(0), 0.36059166, 1e-8);
+  EXPECT_NEAR(K(1), 0.07996301, 1e-8);
+}
+
+TEST(Kalman, InnovationNisAndGate) {
+  Eigen::Vector2d x(1.0, -2.0);
+  SquareMatrix<2> P;
+  P << 4.0, 1.0, 1.0, 3.0;
+  Eigen::Matrix2d H;
+  H << 1.0, 0.0, 0.5, 1.0;
+  Eigen::Matrix2d R;
+  R << 0.5, 0.1, 0.1, 0.7;
+  const Eigen::Vector2d z(3.0, 1.0);
+  // Independent evaluation (explicit inverse is fine in a test oracle).
+  const Eigen::Vector2d v = z - H * x;
+  const Eigen::Matrix2d S = H * P * H.transpose() + R;
+  const double nis = v.dot(S.inverse() * v);
+  const Eigen::Matrix2d K = P * H.transpose() * S.inverse();
+  const Eigen::Vector2d x_expected = x + K * v;
+  const Eigen::Matrix2d P_expected = (Eigen::Matrix2d::Identity() - K * H) * P;  // optimal-gain form
+  {  // gate rejects: x and P untouched
+    Eigen::Vector2d x1 = x;
+    SquareMatrix<2> P1 = P;
+    const auto u = joseph_update<2, 2>(x1, P1, z, H, R, 0.5 * nis);
+    EXPECT_FALSE(u.accepted);
+    EXPECT_TRUE(u.gated);
+    EXPECT_NEAR(u.nis, nis, 1e-14 * nis);
+    EXPECT_EQ(x1, x);
+    EXPECT_EQ(P1, P);
+  }
+  {  // gate passes
+    Eigen::Vector2d x1 = x;
+    SquareMatrix<2> P1 = P;
+    const auto u = joseph_update<2, 2>(x1, P1, z, H, R, 2.0 * nis);
+    EXPECT_TRUE(u.accepted);
+    EXPECT_LT((u.innovation - v).norm(), 1e-14);
+    EXPECT_LT((u.S - S).norm(), 1e-14);
+    EXPECT_LT((u.K - K).norm(), 1e-14);
+    EXPECT_LT((x1 - x_expected).norm(), 1e-13);
+    EXPECT_LT((P1 - P_expected).norm(), 1e-13);
+    EXPECT_EQ(P1, P1.transpose());
+  }
+  {  // S not positive definite: rejected and reported
+    Eigen::Vector2d x1 = x;
+    SquareMatrix<2> P1 = P;
+    const auto u = joseph_update<2, 2>(x1, P1, z, H, Eigen::Matrix2d(-100.0 * Eigen::Matrix2d::Identity()));
+    EXPECT_FALSE(u.accepted);
+    EXPECT_FALSE(u.innovation_cov_ok);
+    EXPECT_EQ(P1, P);
+  }
+}
+
+// Joseph form over 10^6 predict/update cycles with an ill-conditioned R
+// (condition number 1e12): P stays exactly symmetric and positive definite.
+TEST(Kalman, JosephKeepsCovariancePositiveDefiniteWithIllConditionedR) {
+  constexpr int N = 3;
+  SquareMatrix<N> Phi;
+  Phi << 1.0, 0.01, 0.0, 0.0, 1.0, 0.01, 0.0, 0.0, 0.999;
+  const SquareMatrix<N> Q = 1e-8 * SquareMatrix<N>::Identity();
+  Eigen::Matrix<double, 2, N> H;
+  H << 1.0, 0.5, 0.0, 0.0, 1.0, 0.3;
+  const double a = 0.7;
+  Eigen::Matrix2d U;
+  U << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  const Eigen::Matrix2d R = U * Eigen::Vector2d(1.0, 1e-12).asDiagonal() * U.transpose();
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(R);
+    EXPECT_NEAR(es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff(), 1e12, 1e8);
+  }
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
+  SquareMatrix<N> P = SquareMatrix<N>::Identity();
+  int not_pd = 0, not_symmetric = 0, rejected = 0;
+  double min_eig = 1e300;
+  for (int k = 0; k < 1000000; ++k) {
+    predict<N>(x, P, Phi, Q);
+    const Eigen::Vector2d z(std::sin(1e-3 * k), std::cos(1.3e-3 * k));
+    const auto u = joseph_update<N, 2>(x, P, z, H, R);
+    if (!u.accepted) ++rejected;
+    if (!(P == P.transpose())) ++not_symmetric;
+    if (Eigen::LLT<SquareMatrix<N>>(P).info() != Eigen::Success) ++not_pd;
+    if (k % 100000 == 0) {
+      const Eigen::SelfAdjointEigenSolver<SquareMatrix<N>> es(P);
+      min_eig = std::min(min_eig, es.eigenvalues().minCoeff());
+    }
+  }
+  EXPECT_EQ(rejected, 0);
+  EXPECT_EQ(not_symmetric, 0);
+  EXPECT_EQ(not_pd, 0);
+  EXPECT_GT(min_eig, 0.0);
+  EXPECT_TRUE(P.allFinite());
+}
+
+}  // namespace
+}  // namespace navmc::nav
