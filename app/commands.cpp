@@ -12,6 +12,7 @@
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
+#include "app/checks.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "navmc/version.hpp"
@@ -149,12 +150,20 @@ int cmd_run(const RunCommand& c) {
     analysis::h5::write_run(file->root(), *r.stats, r.summary, meta);
     file->commit();
     if (!c.quiet) print_summary(s, r, out);
+    int status = kExitOk;
+    if (c.check || s.has_checks) {
+      const auto checks = s.has_checks ? s.checks : default_checks(s.gnss.enabled);
+      const auto results = evaluate_checks(checks, *r.stats);
+      std::printf("\nchecks (%s):\n", s.has_checks ? "scenario's checks block" : "default");
+      if (!report_checks(results, std::cout)) status = kExitCheckFailed;
+      std::cout.flush();
+    }
     if (!r.complete) {
       std::fprintf(stderr, "navmc: interrupted: wrote the statistics of the first %lld trials, marked incomplete\n",
                    static_cast<long long>(r.trials_done));
       return kExitInterrupted;
     }
-    return kExitOk;
+    return status;
   } catch (const std::exception& e) {
     error_line(e.what());
     return kExitRuntime;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/sweep.hpp"
 #include "navmc/version.hpp"
 
 using namespace navmc::app;
@@ -57,6 +58,26 @@ int main(int argc, char** argv) {
   allan_cmd->add_flag("--quiet", allan.quiet, "No summary on the terminal");
   allan_cmd->footer("Example:\n  navmc allan scenarios/default.yaml --duration 3h -o allan.h5");
 
+  SweepCommand sweep;
+  std::int64_t sweep_trials = -1, sweep_seed = -1;
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (trade study): one full run per point");
+  sweep_cmd->add_option("scenario", sweep.scenario, "Scenario YAML file")->required();
+  sweep_cmd->add_option("-o,--output", sweep.output, "Output HDF5 file (default results/<name>-sweep.h5)");
+  sweep_cmd->add_option("--vary", sweep.vary, "key.path=v1,v2,... or key.path='lo .. hi, N log points' (Cartesian product)");
+  sweep_cmd->add_option("--zip", sweep.zip, "key.path=v1,v2,...: keys varied together (equal lengths)");
+  sweep_cmd->add_option("--set", sweep.set, "Override a scenario key: key.path=value");
+  sweep_cmd->add_option("--target", sweep.target, "metric=value: mark the cheapest point meeting it");
+  sweep_cmd->add_option("--trials", sweep_trials, "Trials per point (overrides `trials`)");
+  sweep_cmd->add_option("--seed", sweep_seed, "Random seed (overrides `seed`)");
+  sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_flag("--resume", sweep.resume, "Complete an interrupted sweep, reusing its finished points");
+  sweep_cmd->add_flag("--force", sweep.force, "Overwrite an existing output file");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress on the terminal");
+  sweep_cmd->footer(
+      "Examples:\n  navmc sweep scenarios/trade-imu-grade.yaml\n"
+      "  navmc sweep scenarios/default.yaml --vary imu.preset=consumer,industrial,tactical,navigation\n"
+      "  navmc sweep scenarios/trade-gyro-bias.yaml --target max_outage_horizontal_error=10m");
+
   std::string plot_file, plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "Write PNG figures of a result, sweep or Allan file");
   plot_cmd->add_option("result", plot_file, "HDF5 file written by navmc")->required();
@@ -76,5 +97,10 @@ int main(int argc, char** argv) {
   if (*check_cmd) return cmd_check(check_scenario, check_set);
   if (*allan_cmd) return cmd_allan(allan);
   if (*plot_cmd) return cmd_plot(plot_file, plot_dir);
+  if (*sweep_cmd) {
+    if (sweep_trials >= 0) sweep.trials = sweep_trials;
+    if (sweep_seed >= 0) sweep.seed = static_cast<std::uint64_t>(sweep_seed);
+    return cmd_sweep(sweep);
+  }
   return kExitBadInput;
 }

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "analysis/metrics/chi_square.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/core/rotation.hpp"
@@ -34,6 +36,24 @@ constexpr double kMinVarGyro = 1e-22;      // [rad^2/s^2] (1e-11 rad/s)
 constexpr double kMinVarScale = 1e-16;     // [-]         (1e-8)
 
 Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
+
+// Numerical health of a trial's filter (issue 8): state and covariance finite,
+// P symmetric, and P positive semi-definite within rounding (its smallest
+// eigenvalue above -1e-9 of its largest). Strict positive-definiteness (LLT)
+// would flag a noise-free free-inertial run, whose P is exactly PSD but has a
+// condition number beyond 1e16 once the vertical channel has grown.
+template <int N>
+bool filter_healthy(const nav::InsGnssFilter<N>& f) {
+  const auto& P = f.P();
+  if (!P.allFinite() || !f.x().allFinite() || !f.ins().r_eb_e.allFinite() || !f.ins().v_eb_e.allFinite() ||
+      !f.ins().C_b_e.allFinite())
+    return false;
+  const double scale = P.cwiseAbs().maxCoeff();
+  if (!((P - P.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(P, Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success) return false;
+  return es.eigenvalues()(0) >= -1e-9 * std::abs(es.eigenvalues()(N - 1));
+}
 
 // Prior variance of one error term: a trial draws value + sigma n, which the
 // filter (not knowing the value) treats as zero-mean with variance sigma^2 + value^2.
@@ -195,7 +215,7 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
         r = filter.update_position(fix.r_ea_e, ned_to_ecef_cov(C, Rp_ned));
       }
       if (rec.nis_count < rec.nis.size()) rec.add_nis(t, r.nis);
-      if (!filter.healthy()) {
+      if (!filter_healthy(filter)) {
         rec.mark_diverged(out_k);
         break;
       }
@@ -207,7 +227,7 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
         return;
       }
       filter.flush_covariance();
-      if (!filter.healthy()) {
+      if (!filter_healthy(filter)) {
         rec.mark_diverged(out_k);
         break;
       }

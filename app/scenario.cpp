@@ -294,6 +294,10 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
     model["imu"].fail("the filter's IMU rate must equal the IMU's rate");
   if (s.gnss.enabled && !gnss_node) root.fail("gnss is enabled but has no settings");
+  if (auto c = root.get("checks")) {
+    s.checks = parse_checks(*c);
+    s.has_checks = true;
+  }
   return s;
 }
 

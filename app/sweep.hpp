@@ -1,0 +1,31 @@
+// Parameter sweeps for trade studies: `navmc sweep` and the scenario's
+// `sweep:` block. Each point is a full run (same layout under /points/NNN);
+// /sweep/table holds one row per point. Points run one after another, each
+// on all threads; a finished point is on disk before the next starts.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace navmc::app {
+
+struct SweepCommand {
+  std::string scenario;
+  std::string output;                  // "" : results/<name>-sweep.h5
+  std::vector<std::string> vary;       // key.path=v1,v2,... (Cartesian product)
+  std::vector<std::string> zip;        // key.path=v1,v2,... varied together (same length)
+  std::vector<std::string> set;        // key.path=value overrides
+  std::vector<std::string> target;     // metric=value, e.g. max_outage_horizontal_error=10m
+  std::optional<std::int64_t> trials;
+  std::optional<std::uint64_t> seed;
+  int threads = 0;
+  bool resume = false;
+  bool force = false;
+  bool quiet = false;
+};
+
+int cmd_sweep(const SweepCommand& c);
+
+}  // namespace navmc::app

@@ -1,0 +1,196 @@
+// The Monte-Carlo engine against theory: Schuler responses of free inertial,
+// thread-count independence of the result file, per-trial data read back and
+// recomputed independently, and a matched filter's consistency.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "analysis/io/h5.hpp"
+#include "app/commands.hpp"
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+#include "nav/core/constants.hpp"
+#include "nav/core/earth.hpp"
+#include "sim/trajectory/truth.hpp"
+
+using namespace navmc;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string data(const std::string& f) { return std::string(NAVMC_SOURCE_DIR) + "/tests/app/data/" + f; }
+
+struct EngineRun {
+  app::Scenario s;
+  app::RunResult r;
+};
+
+EngineRun run(const std::string& file, const std::vector<std::string>& set = {}, int threads = 0) {
+  EngineRun out;
+  out.s = app::load_scenario(data(file), set);
+  const sim::Truth truth = sim::generate_truth(out.s.trajectory, out.s.imu.rate_hz, out.s.duration);
+  app::RunOptions opt;
+  opt.quiet = true;
+  opt.threads = threads;
+  out.r = app::run_monte_carlo(out.s, truth, opt);
+  return out;
+}
+
+// Schuler frequency at 45 deg: w_s = sqrt(g / R) with the local gravity and
+// the geometric-mean radius of curvature (CHECK_VALUES.md: 84.4 min period).
+double schuler_omega() {
+  const double L = 45 * nav::units::deg;
+  const double g = nav::gravity_ecef(nav::geodetic_to_ecef({L, 0, 0})).norm();
+  const double R = std::sqrt(nav::meridian_radius(L) * nav::transverse_radius(L));
+  return std::sqrt(g / R);
+}
+
+}  // namespace
+
+TEST(Engine, SchulerResponseToAccelerometerBias) {
+  // b / w_s^2 (1 - cos w_s t) north, within 2% of its peak over 45 minutes.
+  const EngineRun x = run("schuler_accel.yaml");
+  const int g = x.r.stats->layout().group_index("position_ned");
+  const auto mean = x.r.stats->mean(g);
+  const double b = 100e-6 * nav::units::g0, ws = schuler_omega();
+  const double peak = 2.0 * b / (ws * ws);
+  const auto& t = x.r.stats->layout().time;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double expected = b / (ws * ws) * (1.0 - std::cos(ws * t[k]));
+    ASSERT_TRUE(std::isfinite(mean(static_cast<Eigen::Index>(k), 0))) << k;
+    worst = std::max(worst, std::abs(mean(static_cast<Eigen::Index>(k), 0) - expected));
+  }
+  EXPECT_LT(worst, 0.02 * peak) << "peak " << peak << " m";
+  // 10 min: 168.5 m (CHECK_VALUES.md)
+  EXPECT_NEAR(mean(60, 0), 168.5, 0.02 * 168.5);
+}
+
+TEST(Engine, SchulerResponseToGyroBias) {
+  // A gyro bias eps about east tilts the platform: the north error is
+  // -R eps (t - sin(w_s t) / w_s) (the tilt makes the INS see -g eps t north).
+  const EngineRun x = run("schuler_gyro.yaml");
+  const int g = x.r.stats->layout().group_index("position_ned");
+  const auto mean = x.r.stats->mean(g);
+  const double eps = 0.01 * nav::units::deg_per_hour, ws = schuler_omega();
+  const double L = 45 * nav::units::deg;
+  const double R = std::sqrt(nav::meridian_radius(L) * nav::transverse_radius(L));
+  const auto& t = x.r.stats->layout().time;
+  const double T = t.back();
+  const double peak = R * eps * (T - std::sin(ws * T) / ws);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double expected = -R * eps * (t[k] - std::sin(ws * t[k]) / ws);
+    ASSERT_TRUE(std::isfinite(mean(static_cast<Eigen::Index>(k), 0))) << k;
+    worst = std::max(worst, std::abs(mean(static_cast<Eigen::Index>(k), 0) - expected));
+  }
+  EXPECT_LT(worst, 0.02 * peak) << "peak " << peak << " m";
+  EXPECT_NEAR(std::abs(mean(60, 0)), 16.65, 0.02 * 16.65);  // CHECK_VALUES.md, 10 min
+}
+
+TEST(Engine, MatchedFilterIsConsistent) {
+  // Every IMU error is modelled by the 15-state filter: ANEES of position and
+  // attitude inside the 95% interval at >= 85% of epochs, mean NIS inside its
+  // interval (issue 5).
+  const EngineRun x = run("matched_car.yaml");
+  const auto& st = *x.r.stats;
+  const auto& L = st.layout();
+  EXPECT_EQ(st.trials(), 100);
+  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_position")), 0.85);
+  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_attitude")), 0.85);
+  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_velocity")), 0.85);
+  // Overall mean NIS over all updates and trials, against its 99.9% interval
+  // (a 95% interval would fail a consistent filter 5% of the time).
+  const double m = st.overall_mean_nis();
+  const auto all = st.nis_count().sum();
+  const auto bounds = analysis::chi2_interval(static_cast<double>(all) * L.nis_dof, 0.999);
+  EXPECT_GT(m, bounds.lower / static_cast<double>(all));
+  EXPECT_LT(m, bounds.upper / static_cast<double>(all));
+}
+
+namespace {
+// Every dataset under a group, recursively, with its path.
+void collect(const analysis::h5::Group& g, const std::string& prefix,
+             std::vector<std::pair<std::string, analysis::h5::Array>>& out) {
+  for (const auto& name : g.children()) {
+    const std::string path = prefix + "/" + name;
+    if (g.is_group(name)) {
+      collect(g.open_group(name), path, out);
+    } else {
+      out.emplace_back(path, g.read(name));
+    }
+  }
+}
+}  // namespace
+
+TEST(Engine, ThreadCountDoesNotChangeABit) {
+  const fs::path dir = fs::temp_directory_path() / ("navmc_threads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<std::vector<std::pair<std::string, analysis::h5::Array>>> files;
+  for (int threads : {1, 2}) {
+    app::RunCommand c;
+    c.scenario = data("matched_car.yaml");
+    c.output = (dir / ("t" + std::to_string(threads) + ".h5")).string();
+    c.threads = threads;
+    c.trials = 13;  // not a multiple of the block size
+    c.quiet = true;
+    c.force = true;
+    c.set = {"duration=3 min", "output.per_trial=true"};
+    ASSERT_EQ(app::cmd_run(c), 0);
+    auto f = analysis::h5::File::open_read(c.output);
+    files.emplace_back();
+    collect(f.root(), "", files.back());
+  }
+  ASSERT_EQ(files[0].size(), files[1].size());
+  ASSERT_GT(files[0].size(), 20u);
+  for (std::size_t i = 0; i < files[0].size(); ++i) {
+    EXPECT_EQ(files[0][i].first, files[1][i].first);
+    EXPECT_EQ(files[0][i].second.shape, files[1][i].second.shape) << files[0][i].first;
+    // bitwise: NaN == NaN by bits
+    EXPECT_EQ(0, std::memcmp(files[0][i].second.data.data(), files[1][i].second.data.data(),
+                             files[0][i].second.data.size() * sizeof(double)))
+        << files[0][i].first;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Engine, PerTrialDataReproduceTheStatistics) {
+  // /errors/<q>/{mean,rms} recomputed here from /trials/<q> (N x K x 3).
+  const fs::path out = fs::temp_directory_path() / ("navmc_pertrial_" + std::to_string(::getpid()) + ".h5");
+  app::RunCommand c;
+  c.scenario = data("matched_car.yaml");
+  c.output = out.string();
+  c.trials = 7;
+  c.quiet = true;
+  c.force = true;
+  c.set = {"duration=2 min", "output.per_trial=true"};
+  ASSERT_EQ(app::cmd_run(c), 0);
+  auto f = analysis::h5::File::open_read(out);
+  for (const std::string q : {"position_ned", "velocity_ned", "attitude_ned", "accel_bias", "gyro_bias"}) {
+    const auto tr = f.root().read("trials/" + q);
+    const auto mean = f.root().read("errors/" + q + "/mean");
+    const auto rms = f.root().read("errors/" + q + "/rms");
+    ASSERT_EQ(tr.shape.size(), 3u);
+    const std::size_t N = tr.shape[0], K = tr.shape[1], m = tr.shape[2];
+    EXPECT_EQ(N, 7u);
+    ASSERT_EQ(mean.shape[0], K);
+    EXPECT_EQ(f.root().open_group("errors/" + q).attr_string("units").empty(), false);
+    for (std::size_t k = 0; k < K; k += 7)
+      for (std::size_t j = 0; j < m; ++j) {
+        double s = 0, s2 = 0;
+        for (std::size_t n = 0; n < N; ++n) {
+          s += tr(n, k, j);
+          s2 += tr(n, k, j) * tr(n, k, j);
+        }
+        const double scale = std::sqrt(s2 / N) + 1e-300;
+        EXPECT_NEAR(mean(k, j), s / N, 1e-12 * scale) << q;
+        EXPECT_NEAR(rms(k, j), std::sqrt(s2 / N), 1e-12 * scale) << q;
+      }
+  }
+  fs::remove(out);
+}
