@@ -57,7 +57,8 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
   row("CEP50 of final horizontal error", m.cep50, "m");
   row("CEP95 of final horizontal error", m.cep95, "m");
   for (const auto& [name, share] : m.nees_inside_share) {
-    const std::string label = "epochs with A" + name + " in 95% bounds";
+    const std::string block = name == "nees" ? "full state" : name.substr(name.find('_') + 1);
+    const std::string label = "epochs with ANEES " + block + " in 95% bounds";
     std::printf("  %-38s %11.1f %%\n", label.c_str(), 100.0 * share);
   }
   if (s.gnss.enabled) {
