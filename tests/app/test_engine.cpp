@@ -194,3 +194,39 @@ TEST(Engine, PerTrialDataReproduceTheStatistics) {
   }
   fs::remove(out);
 }
+
+namespace {
+double time_rms_horizontal(const app::RunResult& r) {
+  const auto& st = *r.stats;
+  const auto rms = st.rms(st.layout().group_index("position_ned"));
+  double s = 0;
+  for (Eigen::Index k = 0; k < rms.rows(); ++k) s += rms(k, 0) * rms(k, 0) + rms(k, 1) * rms(k, 1);
+  return std::sqrt(s / static_cast<double>(rms.rows()));
+}
+}  // namespace
+
+TEST(Engine, OpenAndClosedLoopAgreeForANavigationGradeImu) {
+  // Over 10 minutes a navigation-grade INS stays close enough to the truth for
+  // the open-loop linearization to hold: both architectures within 5% (issue 5).
+  const std::vector<std::string> base = {"imu.preset=navigation", "trials=30", "duration=10 min"};
+  auto closed = base, open = base;
+  closed.push_back("filter.architecture=closed_loop");
+  open.push_back("filter.architecture=open_loop");
+  const double c = time_rms_horizontal(run("matched_car.yaml", closed).r);
+  const double o = time_rms_horizontal(run("matched_car.yaml", open).r);
+  EXPECT_NEAR(o / c, 1.0, 0.05) << "closed " << c << " m, open " << o << " m";
+}
+
+TEST(Engine, OpenLoopDegradesWithAConsumerImuOverAnHour) {
+  // Open loop, the uncorrected consumer-grade INS drifts kilometres in an hour
+  // and its linearized error model fails; closed loop stays at the GNSS level.
+  // Measured (20 trials): time-RMS horizontal 0.40 m closed, 1.8e4 m open.
+  const std::vector<std::string> base = {"trials=6"};
+  auto closed = base, open = base;
+  closed.push_back("filter.architecture=closed_loop");
+  open.push_back("filter.architecture=open_loop");
+  const double c = time_rms_horizontal(run("consumer_hour.yaml", closed).r);
+  const double o = time_rms_horizontal(run("consumer_hour.yaml", open).r);
+  EXPECT_LT(c, 2.0);
+  EXPECT_GT(o, 10.0 * c) << "closed " << c << " m, open " << o << " m";
+}
