@@ -236,7 +236,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   } else {
     s.gnss.enabled = false;
   }
-  s.trajectory = parse_trajectory(root["trajectory"], fs::path(source_file).parent_path().string());
+  s.trajectory = parse_trajectory(root["trajectory"], fs::path(source_file).parent_path().string(), s.duration);
   s.initial_errors = parse_initial_errors(root.get("initial_errors"));
 
   // output
