@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--trials", trials, "Number of trials (overrides `trials`)");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--seed", seed, "Random seed (overrides `seed`)");
-  run_cmd->add_option("--set", run.set, "Override a scenario key: key.path=value (YAML flow syntax)");
+  run_cmd->add_option("--set", run.set, "Override a scenario key: key.path=value (YAML flow syntax)")->allow_extra_args(false);
   run_cmd->add_flag("--force", run.force, "Overwrite an existing output file");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
   run_cmd->add_flag("--check", run.check, "Evaluate the scenario's checks (or the default); exit 1 if any fails");
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> check_set;
   auto* check_cmd = app.add_subcommand("check", "Validate a scenario and print it resolved (presets and defaults filled in)");
   check_cmd->add_option("scenario", check_scenario, "Scenario YAML file")->required();
-  check_cmd->add_option("--set", check_set, "Override a scenario key: key.path=value");
+  check_cmd->add_option("--set", check_set, "Override a scenario key: key.path=value")->allow_extra_args(false);
   check_cmd->footer("Example:\n  navmc check scenarios/default.yaml --set imu.preset=consumer");
 
   AllanCommand allan;
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   allan_cmd->add_option("scenario", allan.scenario, "Scenario YAML file")->required();
   allan_cmd->add_option("--duration", allan.duration, "Simulated time, with a unit (default 3 h)");
   allan_cmd->add_option("-o,--output", allan.output, "Output HDF5 file (default results/<name>-allan.h5)");
-  allan_cmd->add_option("--set", allan.set, "Override a scenario key: key.path=value");
+  allan_cmd->add_option("--set", allan.set, "Override a scenario key: key.path=value")->allow_extra_args(false);
   allan_cmd->add_flag("--force", allan.force, "Overwrite an existing output file");
   allan_cmd->add_flag("--quiet", allan.quiet, "No summary on the terminal");
   allan_cmd->footer("Example:\n  navmc allan scenarios/default.yaml --duration 3h -o allan.h5");
@@ -63,10 +63,14 @@ int main(int argc, char** argv) {
   auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (trade study): one full run per point");
   sweep_cmd->add_option("scenario", sweep.scenario, "Scenario YAML file")->required();
   sweep_cmd->add_option("-o,--output", sweep.output, "Output HDF5 file (default results/<name>-sweep.h5)");
-  sweep_cmd->add_option("--vary", sweep.vary, "key.path=v1,v2,... or key.path='lo .. hi, N log points' (Cartesian product)");
-  sweep_cmd->add_option("--zip", sweep.zip, "key.path=v1,v2,...: keys varied together (equal lengths)");
-  sweep_cmd->add_option("--set", sweep.set, "Override a scenario key: key.path=value");
-  sweep_cmd->add_option("--target", sweep.target, "metric=value: mark the cheapest point meeting it");
+  // One value per occurrence (repeat the option), so that the scenario may follow it.
+  sweep_cmd->add_option("--vary", sweep.vary, "key.path=v1,v2,... or key.path='lo .. hi, N log points' (Cartesian product)")
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--zip", sweep.zip, "key.path=v1,v2,...: keys varied together (equal lengths)")
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--set", sweep.set, "Override a scenario key: key.path=value")->allow_extra_args(false);
+  sweep_cmd->add_option("--target", sweep.target, "metric=value: mark the cheapest point meeting it")
+      ->allow_extra_args(false);
   sweep_cmd->add_option("--trials", sweep_trials, "Trials per point (overrides `trials`)");
   sweep_cmd->add_option("--seed", sweep_seed, "Random seed (overrides `seed`)");
   sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);

@@ -1,5 +1,6 @@
 #include "app/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -75,6 +76,8 @@ std::vector<std::string> preset_names(const std::vector<std::string>& dirs) {
     for (const auto& e : fs::directory_iterator(d, ec))
       if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
   }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   return names;
 }
 

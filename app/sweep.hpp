@@ -24,8 +24,18 @@ struct SweepCommand {
   bool resume = false;
   bool force = false;
   bool quiet = false;
+  /// Test hook: after this many points finished in this invocation (and with points
+  /// left), behave as if SIGINT had arrived (exit 130, finished points kept). -1: off.
+  std::int64_t stop_after_points = -1;
 };
 
+/// Runs (or with `resume` completes) a sweep; returns the exit status of commands.hpp
+/// (0 ok, 2 bad input, 3 runtime failure, 130 interrupted).
 int cmd_sweep(const SweepCommand& c);
+
+/// Where a sweep's files go for an output path: the partial file of an unfinished sweep
+/// (`<out>.partial`) and the CSV table (`<out>` with .csv instead of .h5).
+std::string sweep_partial_path(const std::string& out);
+std::string sweep_csv_path(const std::string& out);
 
 }  // namespace navmc::app
