@@ -15,6 +15,7 @@
 #include "nav/core/earth.hpp"
 #include "nav/core/rotation.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
+#include "nav/filter/kalman.hpp"
 #include "nav/ins/error_state.hpp"
 #include "sim/gnss/gnss_model.hpp"
 #include "sim/imu/imu_model.hpp"
@@ -42,17 +43,41 @@ Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
 // eigenvalue above -1e-9 of its largest). Strict positive-definiteness (LLT)
 // would flag a noise-free free-inertial run, whose P is exactly PSD but has a
 // condition number beyond 1e16 once the vertical channel has grown.
+// L (optional): receives the Cholesky factor of P when the fast path proves
+// P positive definite (*have_L = true), for the NEES of the same epoch.
 template <int N>
-bool filter_healthy(const nav::InsGnssFilter<N>& f) {
+bool filter_healthy(const nav::InsGnssFilter<N>& f, Eigen::Matrix<double, N, N>* L = nullptr,
+                    bool* have_L = nullptr) {
+  if (have_L) *have_L = false;
   const auto& P = f.P();
   if (!P.allFinite() || !f.x().allFinite() || !f.ins().r_eb_e.allFinite() || !f.ins().v_eb_e.allFinite() ||
       !f.ins().C_b_e.allFinite())
     return false;
   const double scale = P.cwiseAbs().maxCoeff();
   if (!((P - P.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
+  // Fast path (nearly every call): a successful Cholesky factorization proves
+  // P positive definite up to its backward error, ~N eps |P| = 1e-14 |P|, far
+  // inside the -1e-9 tolerance below; only a failed one needs the eigenvalues.
+  Eigen::Matrix<double, N, N> L_local;
+  if (nav::cholesky<N>(P, L ? *L : L_local)) {
+    if (have_L) *have_L = true;
+    return true;
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(P, Eigen::EigenvaluesOnly);
   if (es.info() != Eigen::Success) return false;
   return es.eigenvalues()(0) >= -1e-9 * std::abs(es.eigenvalues()(N - 1));
+}
+
+// A statistics epoch the ensemble can absorb: every error and its square (the
+// accumulator's mean square) finite, every variance finite, no infinite NEES
+// (a NaN NEES, from a P that LLT cannot factor, is skipped by the accumulator).
+// A trial whose errors grow beyond 1e154 has diverged even while P looks healthy.
+bool epoch_finite(const analysis::TrialRecord& rec, int k) {
+  for (std::size_t g = 0; g < rec.error.size(); ++g)
+    if (!rec.error[g].row(k).cwiseAbs2().allFinite() || !rec.variance[g].row(k).allFinite()) return false;
+  for (const auto& n : rec.nees)
+    if (std::isinf(n(k))) return false;
+  return true;
 }
 
 // Prior variance of one error term: a trial draws value + sigma n, which the
@@ -197,10 +222,20 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
   (void)n_groups;
 
   int out_k = 0;
+  // The next GNSS and statistics steps (counters: no integer division per IMU step).
+  std::int64_t next_gnss = gnss_every, next_out = 0;
   for (std::int64_t k = 0; k <= steps; ++k) {
+    // Stop promptly on SIGINT even when statistics epochs are far apart
+    // (every 256 IMU steps: well under a millisecond of work).
+    if (stop && k % 256 == 0 && stop->load(std::memory_order_relaxed)) {
+      rec.mark_diverged(-2);  // aborted: the runner discards it
+      return;
+    }
     const double t = static_cast<double>(k) * dt;
     // 1. GNSS update at this epoch.
-    if (gnss_every > 0 && k % gnss_every == 0 && k > 0 && !s.gnss.in_outage(t)) {
+    const bool gnss_epoch = gnss_every > 0 && k == next_gnss;  // k % gnss_every == 0, k > 0
+    if (gnss_epoch) next_gnss += gnss_every;
+    if (gnss_epoch && !s.gnss.in_outage(t)) {
       const sim::GnssFix fix = gnss.measure(t, truth.state(k), truth.w_ib_b[static_cast<std::size_t>(k)]);
       const nav::NavState sol = filter.solution();
       const nav::Geodetic ge = nav::ecef_to_geodetic(sol.r_eb_e);
@@ -215,19 +250,23 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
         r = filter.update_position(fix.r_ea_e, ned_to_ecef_cov(C, Rp_ned));
       }
       if (rec.nis_count < rec.nis.size()) rec.add_nis(t, r.nis);
-      if (!filter_healthy(filter)) {
+      if (!filter_healthy(filter) || !std::isfinite(r.nis)) {
         rec.mark_diverged(out_k);
         break;
       }
     }
     // 2. Statistics epoch.
-    if (k % out_every == 0 && out_k < rec.error.front().rows()) {
+    const bool output_epoch = k == next_out;  // k % out_every == 0
+    if (output_epoch) next_out += out_every;
+    if (output_epoch && out_k < rec.error.front().rows()) {
       if (stop && stop->load(std::memory_order_relaxed)) {
         rec.mark_diverged(-2);  // aborted: the runner discards it
         return;
       }
       filter.flush_covariance();
-      if (!filter_healthy(filter)) {
+      Eigen::Matrix<double, N, N> L_P;  // P = L_P L_P^T, shared by the health check and the NEES
+      bool have_L = false;
+      if (!filter_healthy(filter, &L_P, &have_L)) {
         rec.mark_diverged(out_k);
         break;
       }
@@ -286,7 +325,13 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
       rec.nees[0](out_k) = nees3(nav::ix::pos);
       rec.nees[1](out_k) = nees3(nav::ix::vel);
       rec.nees[2](out_k) = nees3(nav::ix::att);
-      rec.nees[3](out_k) = eps.dot(P.llt().solve(eps));
+      // eps^T P^-1 eps = |L^-1 eps|^2
+      rec.nees[3](out_k) = have_L ? L_P.template triangularView<Eigen::Lower>().solve(eps).squaredNorm()
+                                  : eps.dot(P.llt().solve(eps));
+      if (!epoch_finite(rec, out_k)) {
+        rec.mark_diverged(out_k);
+        break;
+      }
       ++out_k;
     }
     if (k == steps) break;

@@ -65,13 +65,26 @@ void InsGnssFilter<N>::flush_covariance() {
   if (block_.steps() == 0) return;
   const double T = block_.time();
   const DynamicsAverages avg = block_.mean(ins_.r_eb_e, A_a_, A_g_);
-  const Covariance F = error_dynamics<N>(avg, config_.imu, config_.gravity_gradient);
-  const Covariance Qc = noise_density<N>(ins_.C_b_e, A_a_, A_g_, config_.imu);
-  const DiscreteModel<N> d = discretize<N>(F, Qc, T, config_.discretization);
-  if (config_.architecture == Architecture::open_loop) {
-    predict<N>(x_, P_, d.Phi, d.Q);  // seed (17), (18)
+  const ErrorDynamicsBlocks<N> F = error_dynamics_blocks<N>(avg, config_.imu, config_.gravity_gradient);
+  StateVector* x = config_.architecture == Architecture::open_loop ? &x_ : nullptr;  // closed loop: x = 0
+  if (config_.discretization == Discretization::van_loan) {
+    // The exact reference: dense exp of the 2N x 2N Van Loan matrix; the
+    // congruence still uses the structure (Phi = exp(F T) keeps it).
+    SquareMatrix<N> Fd = SquareMatrix<N>::Zero();
+    Fd.template topLeftCorner<9, 9>() = F.Fnn;
+    Fd.template topRightCorner<9, N - 9>() = F.Fns;
+    Fd.template bottomRightCorner<N - 9, N - 9>().diagonal() = F.fs;
+    const Covariance Qc = noise_density<N>(ins_.C_b_e, A_a_, A_g_, config_.imu);
+    const DiscreteModel<N> d = van_loan<N>(Fd, Qc, T);
+    const StructuredTransition<N> Phi = structured_transition<N>(d.Phi);
+    if (x) structured_transition_apply<N>(*x, Phi);  // seed (17)
+    structured_congruence<N>(P_, Phi);                // seed (18)
+    P_ += d.Q;
+    P_ = P_.template selfadjointView<Eigen::Upper>();
   } else {
-    predict_covariance<N>(P_, d.Phi, d.Q);  // seed (23), x = 0
+    // seed (17), (18) with (27)-(29), in block form (error_model.hpp)
+    const NoiseDensityBlocks<N> Qc = noise_density_blocks<N>(ins_.C_b_e, A_a_, A_g_, config_.imu);
+    structured_predict<N>(P_, x, F, Qc, T, config_.discretization);
   }
   applied_ = propagate_applied_estimate(applied_, config_.imu, T);
   block_.reset();

@@ -8,8 +8,73 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cmath>
+
+#include "nav/ins/error_model.hpp"  // detail::gemm, detail::gemm_nt
 
 namespace navmc::nav {
+
+/// Cholesky factor L (lower, L L^T = A) of a fixed-size symmetric matrix,
+/// reading the lower triangle of A; false (L unspecified) if a pivot is not
+/// positive, the same criterion as Eigen::LLT. Left-looking, column by
+/// column, vectorized across rows; no heap allocation. Used where Eigen's
+/// blocked LLT carries a large fixed overhead (N = 15..33).
+template <int N>
+bool cholesky(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& L) {
+  L.setZero();
+  // Two columns per pass share the loads of L(i, k); each element still
+  // subtracts its products in the order k = 0, 1, ...
+  int j = 0;
+  for (; j + 1 < N; j += 2) {
+    double c0[N], c1[N];
+    for (int i = j; i < N; ++i) {
+      c0[i] = A(i, j);
+      c1[i] = A(i, j + 1);
+    }
+    for (int k = 0; k < j; ++k) {
+      const double a = L(j, k), b = L(j + 1, k);
+      const double* l = L.data() + k * N;
+      for (int i = j; i < N; ++i) {
+        c0[i] -= l[i] * a;
+        c1[i] -= l[i] * b;
+      }
+    }
+    if (!(c0[j] > 0.0)) return false;
+    const double d0 = std::sqrt(c0[j]), inv0 = 1.0 / d0;
+    L(j, j) = d0;
+    for (int i = j + 1; i < N; ++i) L(i, j) = c0[i] * inv0;
+    const double b = L(j + 1, j);
+    for (int i = j + 1; i < N; ++i) c1[i] -= L(i, j) * b;
+    if (!(c1[j + 1] > 0.0)) return false;
+    const double d1 = std::sqrt(c1[j + 1]), inv1 = 1.0 / d1;
+    L(j + 1, j + 1) = d1;
+    for (int i = j + 2; i < N; ++i) L(i, j + 1) = c1[i] * inv1;
+  }
+  if (j < N) {  // last column of an odd N
+    double c = A(j, j);
+    for (int k = 0; k < j; ++k) c -= L(j, k) * L(j, k);
+    if (!(c > 0.0)) return false;
+    L(j, j) = std::sqrt(c);
+  }
+  return true;
+}
+
+namespace detail {
+/// Upper triangle of C = A A^T (A: R x K, leading dimension LDA; C: R x R, LDC),
+/// each element accumulated in the order k = 0, 1, ...
+template <int R, int K, int LDA, int LDC>
+inline void syrk_upper(const double* __restrict a, double* __restrict c) {
+  for (int j = 0; j < R; ++j) {
+    double acc[R];
+    for (int i = 0; i <= j; ++i) acc[i] = 0.0;
+    for (int k = 0; k < K; ++k) {
+      const double ajk = a[j + k * LDA];
+      for (int i = 0; i <= j; ++i) acc[i] += a[i + k * LDA] * ajk;
+    }
+    for (int i = 0; i <= j; ++i) c[i + j * LDC] = acc[i];
+  }
+}
+}  // namespace detail
 
 /// Outcome of one measurement update.
 template <int N, int M>
@@ -55,14 +120,17 @@ template <int N, int M>
 KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P,
                                        const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
                                        const Eigen::Matrix<double, M, M>& R, double gate_threshold = 0.0) {
+  using detail::gemm;
+  using detail::gemm_nt;
   KalmanUpdateResult<N, M> out;
   Eigen::Matrix<double, N, M> PHt;
-  PHt.noalias() = P * H.transpose();
-  out.S.noalias() = H * PHt;
+  gemm_nt<N, N, M, N, M, N, false>(P.data(), H.data(), PHt.data());  // P H^T
+  gemm<M, N, M, M, N, M, false>(H.data(), PHt.data(), out.S.data());  // H P H^T
   out.S += R;
   out.S = out.S.template selfadjointView<Eigen::Upper>();
-  out.innovation = z;
-  out.innovation.noalias() -= H * x;
+  Eigen::Matrix<double, M, 1> Hx;
+  gemm<M, N, 1, M, N, M, false>(H.data(), x.data(), Hx.data());
+  out.innovation = z - Hx;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(out.S);
   if (llt.info() != Eigen::Success) {
     out.innovation_cov_ok = false;
@@ -75,27 +143,29 @@ KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Ma
   }
   // K^T = S^-1 (P H^T)^T since S is symmetric.
   out.K = llt.solve(PHt.transpose()).transpose();
-  x.noalias() += out.K * out.innovation;
-  Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity();
-  IKH.noalias() -= out.K * H;
+  gemm<N, M, 1, N, M, N, true>(out.K.data(), out.innovation.data(), x.data());  // x += K v
   // Joseph form as a Gram matrix: with P^- = L L^T and R = L_R L_R^T,
-  // P^+ = W1 W1^T + W2 W2^T, W1 = (I - K H) L, W2 = K L_R. Rounding then
-  // perturbs the factors, not the sum, so P^+ stays positive semi-definite up
-  // to eps |P| even when |I - K H| is large (a very precise measurement of a
-  // poorly known state); the product (I - KH) P (I - KH)^T would carry an error
-  // eps |I - KH|^2 |P|. Falls back to that product if P^- or R is not PD.
-  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt_P(P);
+  // P^+ = W1 W1^T + W2 W2^T, W1 = (I - K H) L = L - K (H L), W2 = K L_R.
+  // Rounding then perturbs the factors, not the sum, so P^+ stays positive
+  // semi-definite up to eps |P| even when |I - K H| is large (a very precise
+  // measurement of a poorly known state); the product (I - KH) P (I - KH)^T
+  // would carry an error eps |I - KH|^2 |P|. Falls back to that product if P^-
+  // or R is not PD. W = [W1 W2] (N x (N + M)), P^+ = W W^T (upper triangle, mirrored).
+  Eigen::Matrix<double, N, N> L;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt_R(R);
-  if (llt_P.info() == Eigen::Success && llt_R.info() == Eigen::Success) {
-    const Eigen::Matrix<double, N, N> L = llt_P.matrixL();
+  if (cholesky<N>(P, L) && llt_R.info() == Eigen::Success) {
     const Eigen::Matrix<double, M, M> L_R = llt_R.matrixL();
-    Eigen::Matrix<double, N, N> W1;
-    W1.noalias() = IKH * L;
-    Eigen::Matrix<double, N, M> W2;
-    W2.noalias() = out.K * L_R;
-    P.noalias() = W1 * W1.transpose();
-    P.noalias() += W2 * W2.transpose();
+    Eigen::Matrix<double, M, N> HL;
+    gemm<M, N, N, M, N, M, false>(H.data(), L.data(), HL.data());
+    Eigen::Matrix<double, N, N + M> W;
+    W.template leftCols<N>() = -L;
+    gemm<N, M, N, N, M, N, true>(out.K.data(), HL.data(), W.data());  // -(L - K H L)
+    W.template leftCols<N>() = -W.template leftCols<N>();
+    gemm<N, M, M, N, M, N, false>(out.K.data(), L_R.data(), W.data() + N * N);  // K L_R
+    detail::syrk_upper<N, N + M, N, N>(W.data(), P.data());
   } else {
+    Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity();
+    IKH.noalias() -= out.K * H;
     Eigen::Matrix<double, N, N> tmp;
     tmp.noalias() = IKH * P;
     P.noalias() = tmp * IKH.transpose();

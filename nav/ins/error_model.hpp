@@ -129,6 +129,36 @@ template <int N>
 SquareMatrix<N> noise_density(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
                               const ImuNoiseModel& imu);
 
+/// The block structure every F of this model has (see the header comment):
+///   F = [ Fnn  Fns ]   Fnn: 9 x 9 navigation block, Fns: 9 x S sensor columns,
+///       [  0   Fss ]   Fss = diag(fs): 0 (random walk / constant) or -1 / tau,
+/// S = N - 9. The covariance propagation is written for it (structured_predict).
+template <int N>
+struct ErrorDynamicsBlocks {
+  static constexpr int S = N - 9;
+  Eigen::Matrix<double, 9, 9> Fnn = Eigen::Matrix<double, 9, 9>::Zero();
+  Eigen::Matrix<double, 9, S> Fns = Eigen::Matrix<double, 9, S>::Zero();
+  Eigen::Matrix<double, S, 1> fs = Eigen::Matrix<double, S, 1>::Zero();  // diagonal of Fss [1/s]
+};
+
+/// The blocks of error_dynamics<N> (the same numbers; error_dynamics assembles them).
+template <int N>
+ErrorDynamicsBlocks<N> error_dynamics_blocks(const DynamicsAverages& m, const ImuNoiseModel& imu,
+                                             GravityGradient gravity);
+
+/// The non-zero blocks of noise_density<N>: Qc = blockdiag(att, vel, 0_3, diag(sensor)).
+template <int N>
+struct NoiseDensityBlocks {
+  static constexpr int S = N - 9;
+  Matrix3d att = Matrix3d::Zero();  // C^ A_g diag(N_g^2) (C^ A_g)^T [rad^2/s]
+  Matrix3d vel = Matrix3d::Zero();  // C^ A_a diag(N_a^2) (C^ A_a)^T [m^2/s^3]
+  Eigen::Matrix<double, S, 1> sensor = Eigen::Matrix<double, S, 1>::Zero();  // sensor-state driving PSDs
+};
+
+template <int N>
+NoiseDensityBlocks<N> noise_density_blocks(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
+                                           const ImuNoiseModel& imu);
+
 /// A [I, diag(u), offdiag(u)] truncated to K = 3, 6 or 12 columns: the
 /// Jacobian of the corrected measurement error of one triad with respect to
 /// its K residual states (columns in the order b, s, m of error_state.hpp).
@@ -301,9 +331,216 @@ DiscreteModel<N> discretize(const SquareMatrix<N>& F, const SquareMatrix<N>& Qc,
   return d;
 }
 
+// ---------------------------------------------------------------------------
+// Structured propagation: the same Phi, Q and P <- Phi P Phi^T + Q as
+// discretize() + predict_covariance(), written for the block structure of F
+// (ErrorDynamicsBlocks) instead of dense N x N products. A transition of a
+// block-upper-triangular F with a diagonal sensor block keeps that structure
+// for every method (powers and the exponential of such a matrix do):
+//   Phi = [ Pnn  Pns ]      Pss = diag(ps).
+//         [  0   Pss ]
+// Cost per call: 9 (9 + S)^2 + 9 S (9 + S) multiply-adds instead of 2 N^3
+// (15 states: 3.2k instead of 6.8k; 33 states: 12.5k instead of 72k), in
+// fixed-size loops (detail::gemm) that the compiler unrolls and vectorizes;
+// Eigen's general product has a large fixed overhead at these sizes and its
+// coefficient-based product vectorizes poorly for 9-row operands.
+
+namespace detail {
+/// C (R x C) = A (R x K) B (K x C), or C += A B when Acc; column-major with
+/// leading dimensions LDA, LDB, LDC. Each element is accumulated in the order
+/// k = 0, 1, ..., K-1 (vectorized across rows only), so the result does not
+/// depend on the instruction set.
+template <int R, int K, int C, int LDA, int LDB, int LDC, bool Acc>
+inline void gemm(const double* __restrict a, const double* __restrict b, double* __restrict c) {
+  for (int j = 0; j < C; ++j) {
+    double acc[R];
+    for (int i = 0; i < R; ++i) acc[i] = Acc ? c[i + j * LDC] : 0.0;
+    for (int k = 0; k < K; ++k) {
+      const double bkj = b[k + j * LDB];
+      for (int i = 0; i < R; ++i) acc[i] += a[i + k * LDA] * bkj;
+    }
+    for (int i = 0; i < R; ++i) c[i + j * LDC] = acc[i];
+  }
+}
+/// C (R x C) (+)= A (R x K) B^T, B stored as C x K.
+template <int R, int K, int C, int LDA, int LDB, int LDC, bool Acc>
+inline void gemm_nt(const double* __restrict a, const double* __restrict b, double* __restrict c) {
+  for (int j = 0; j < C; ++j) {
+    double acc[R];
+    for (int i = 0; i < R; ++i) acc[i] = Acc ? c[i + j * LDC] : 0.0;
+    for (int k = 0; k < K; ++k) {
+      const double bjk = b[j + k * LDB];
+      for (int i = 0; i < R; ++i) acc[i] += a[i + k * LDA] * bjk;
+    }
+    for (int i = 0; i < R; ++i) c[i + j * LDC] = acc[i];
+  }
+}
+}  // namespace detail
+
+template <int N>
+struct StructuredTransition {
+  static constexpr int S = N - 9;
+  Eigen::Matrix<double, 9, 9> nn;
+  Eigen::Matrix<double, 9, S> ns;
+  Eigen::Matrix<double, S, 1> ss;  // diagonal of the sensor block
+};
+
+/// Phi of F over T by first_order (seed (27): I + F T) or trapezoidal
+/// (I + F T + (F T)^2 / 2) discretization, from the blocks of F.
+/// (F T)^2 uses the 3 x 3 block structure of error_dynamics_blocks:
+///   Fnn = [F11 0 0; F21 F22 F23; 0 I 0],  Fns = [0 Fg; Fa 0; 0 0]
+/// (attitude rows: gyro columns only; velocity rows: accelerometer columns only), so
+///   Fnn^2 = [F11^2 0 0; F21 F11 + F22 F21, F22^2 + F23, F22 F23; F21 F22 F23],
+///   Fnn Fns = [0, F11 Fg; F22 Fa, F21 Fg; Fa 0],  Fns Fss = Fns diag(fs).
+/// The tests compare the result with the dense square of the dense F.
+template <int N>
+StructuredTransition<N> structured_transition(const ErrorDynamicsBlocks<N>& F, double T, Discretization method) {
+  constexpr int S = N - 9;
+  StructuredTransition<N> Phi;
+  Phi.nn = F.Fnn * T;
+  Phi.ns = F.Fns * T;
+  Phi.ss = F.fs * T;
+  if (method == Discretization::trapezoidal) {
+    const double h = 0.5 * T * T;
+    const auto& Fnn = F.Fnn;
+    const Matrix3d F11 = Fnn.template block<3, 3>(0, 0), F21 = Fnn.template block<3, 3>(3, 0);
+    const Matrix3d F22 = Fnn.template block<3, 3>(3, 3), F23 = Fnn.template block<3, 3>(3, 6);
+    Eigen::Matrix<double, 9, 9> F2 = Eigen::Matrix<double, 9, 9>::Zero();
+    F2.template block<3, 3>(0, 0).noalias() = F11 * F11;
+    F2.template block<3, 3>(3, 0).noalias() = F21 * F11;
+    F2.template block<3, 3>(3, 0).noalias() += F22 * F21;
+    F2.template block<3, 3>(3, 3).noalias() = F22 * F22;
+    F2.template block<3, 3>(3, 3) += F23;
+    F2.template block<3, 3>(3, 6).noalias() = F22 * F23;
+    F2.template block<3, 3>(6, 0) = F21;
+    F2.template block<3, 3>(6, 3) = F22;
+    F2.template block<3, 3>(6, 6) = F23;
+    Phi.nn += h * F2;
+    // Fnn Fns + Fns Fss, the sensor columns block by block
+    Eigen::Matrix<double, 9, S> G = F.Fns * F.fs.asDiagonal();
+    const Eigen::Matrix<double, 3, S> Fatt = F.Fns.template topRows<3>();
+    const Eigen::Matrix<double, 3, S> Fvel = F.Fns.template middleRows<3>(3);
+    G.template topRows<3>().noalias() += F11 * Fatt;
+    G.template middleRows<3>(3).noalias() += F21 * Fatt;
+    G.template middleRows<3>(3).noalias() += F22 * Fvel;
+    G.template bottomRows<3>() += Fvel;
+    Phi.ns += h * G;
+    Phi.ss += h * F.fs.cwiseAbs2();
+  }
+  Phi.nn.diagonal().array() += 1.0;
+  Phi.ss.array() += 1.0;
+  return Phi;
+}
+
+/// The blocks of a dense Phi that has the structure (e.g. from van_loan).
+template <int N>
+StructuredTransition<N> structured_transition(const SquareMatrix<N>& Phi) {
+  constexpr int S = N - 9;
+  StructuredTransition<N> t;
+  t.nn = Phi.template topLeftCorner<9, 9>();
+  t.ns = Phi.template topRightCorner<9, S>();
+  t.ss = Phi.template bottomRightCorner<S, S>().diagonal();
+  return t;
+}
+
+/// The dense N x N matrix of a structured transition.
+template <int N>
+SquareMatrix<N> dense(const StructuredTransition<N>& t) {
+  constexpr int S = N - 9;
+  SquareMatrix<N> Phi = SquareMatrix<N>::Zero();
+  Phi.template topLeftCorner<9, 9>() = t.nn;
+  Phi.template topRightCorner<9, S>() = t.ns;
+  Phi.template bottomRightCorner<S, S>().diagonal() = t.ss;
+  return Phi;
+}
+
+/// P <- Phi P Phi^T for a structured Phi; P symmetric on entry and exactly
+/// symmetric on exit. With P = [Pnn Pns; Psn Pss] and Phi = [A B; 0 D]:
+///   Y = A Pns + B Pss,  X = A Pnn + B Psn,
+///   P'nn = X A^T + Y B^T,  P'ns = Y D,  P'ss = D Pss D.
+template <int N>
+void structured_congruence(SquareMatrix<N>& P, const StructuredTransition<N>& Phi) {
+  constexpr int S = N - 9;
+  using detail::gemm;
+  using detail::gemm_nt;
+  const double* p = P.data();
+  const double* A = Phi.nn.data();
+  const double* B = Phi.ns.data();
+  Eigen::Matrix<double, 9, S> Y;
+  gemm<9, 9, S, 9, N, 9, false>(A, p + 9 * N, Y.data());      // A Pns
+  gemm<9, S, S, 9, N, 9, true>(B, p + 9 * N + 9, Y.data());   // + B Pss
+  Eigen::Matrix<double, 9, 9> X;
+  gemm<9, 9, 9, 9, N, 9, false>(A, p, X.data());              // A Pnn
+  gemm<9, S, 9, 9, N, 9, true>(B, p + 9, X.data());           // + B Psn
+  Eigen::Matrix<double, 9, 9> Pnn;
+  gemm_nt<9, 9, 9, 9, 9, 9, false>(X.data(), A, Pnn.data());  // X A^T
+  gemm_nt<9, S, 9, 9, 9, 9, true>(Y.data(), B, Pnn.data());   // + Y B^T
+  for (int j = 0; j < 9; ++j)
+    for (int i = 0; i <= j; ++i) P(i, j) = P(j, i) = Pnn(i, j);  // from the upper triangle
+  for (int j = 0; j < S; ++j) {
+    const double d = Phi.ss(j);
+    for (int i = 0; i < 9; ++i) P(i, 9 + j) = P(9 + j, i) = Y(i, j) * d;
+  }
+  if (!(Phi.ss.array() == 1.0).all())  // P_ij ps_i ps_j, the product formed once so P stays exactly symmetric
+    P.template bottomRightCorner<S, S>().array() *= (Phi.ss * Phi.ss.transpose()).array();
+}
+
+/// x <- Phi x for a structured Phi.
+template <int N>
+void structured_transition_apply(Eigen::Matrix<double, N, 1>& x, const StructuredTransition<N>& Phi) {
+  constexpr int S = N - 9;
+  Eigen::Matrix<double, 9, 1> xn;
+  detail::gemm<9, 9, 1, 9, N, 9, false>(Phi.nn.data(), x.data(), xn.data());
+  detail::gemm<9, S, 1, 9, N, 9, true>(Phi.ns.data(), x.data() + 9, xn.data());
+  x.template head<9>() = xn;
+  x.template tail<S>() = x.template tail<S>().cwiseProduct(Phi.ss);
+}
+
+/// P += c Qc for the block-diagonal Qc of noise_density_blocks.
+template <int N>
+void add_noise_density(SquareMatrix<N>& P, const NoiseDensityBlocks<N>& Qc, double c) {
+  constexpr int S = N - 9;
+  P.template block<3, 3>(ix::att, ix::att) += c * Qc.att;
+  P.template block<3, 3>(ix::vel, ix::vel) += c * Qc.vel;
+  P.template bottomRightCorner<S, S>().diagonal() += c * Qc.sensor;
+}
+
+/// One covariance block, P <- Phi P Phi^T + Q over T, by first_order (seed
+/// (27), (28): Q = Qc T) or trapezoidal (seed (29)) discretization, without
+/// forming Phi or Q densely. The trapezoidal Q = (Phi Qc Phi^T + Qc) T / 2
+/// enters as P <- Phi (P + Qc T/2) Phi^T + Qc T/2 (the same sum, one
+/// congruence instead of two). x (open loop; nullptr in closed loop) <- Phi x.
+/// The same result as discretize() + predict() up to rounding.
+template <int N>
+void structured_predict(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x, const ErrorDynamicsBlocks<N>& F,
+                        const NoiseDensityBlocks<N>& Qc, double T, Discretization method) {
+  const StructuredTransition<N> Phi = structured_transition<N>(F, T, method);
+  if (x) structured_transition_apply<N>(*x, Phi);
+  if (method == Discretization::trapezoidal) {
+    add_noise_density<N>(P, Qc, 0.5 * T);
+    structured_congruence<N>(P, Phi);
+    add_noise_density<N>(P, Qc, 0.5 * T);
+  } else {
+    structured_congruence<N>(P, Phi);
+    add_noise_density<N>(P, Qc, T);
+  }
+}
+
 extern template SquareMatrix<15> error_dynamics<15>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
 extern template SquareMatrix<21> error_dynamics<21>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
 extern template SquareMatrix<33> error_dynamics<33>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
+extern template ErrorDynamicsBlocks<15> error_dynamics_blocks<15>(const DynamicsAverages&, const ImuNoiseModel&,
+                                                                  GravityGradient);
+extern template ErrorDynamicsBlocks<21> error_dynamics_blocks<21>(const DynamicsAverages&, const ImuNoiseModel&,
+                                                                  GravityGradient);
+extern template ErrorDynamicsBlocks<33> error_dynamics_blocks<33>(const DynamicsAverages&, const ImuNoiseModel&,
+                                                                  GravityGradient);
+extern template NoiseDensityBlocks<15> noise_density_blocks<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
+                                                                const ImuNoiseModel&);
+extern template NoiseDensityBlocks<21> noise_density_blocks<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
+                                                                const ImuNoiseModel&);
+extern template NoiseDensityBlocks<33> noise_density_blocks<33>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
+                                                                const ImuNoiseModel&);
 extern template SquareMatrix<15> noise_density<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
                                                    const ImuNoiseModel&);
 extern template SquareMatrix<21> noise_density<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&,

@@ -8,6 +8,11 @@
 #if defined(__SSE2__) && !defined(NAVMC_RNG_SCALAR)
 #include <emmintrin.h>
 #endif
+// AVX2 refill selected at run time (GCC / Clang on x86-64); the same bits.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(NAVMC_RNG_SCALAR)
+#define NAVMC_RNG_AVX2 1
+#include <immintrin.h>
+#endif
 
 namespace navmc::sim {
 
@@ -77,10 +82,81 @@ inline void mulhilo4(__m128i a, __m128i m, __m128i& hi, __m128i& lo) {
 }  // namespace
 #endif
 
+#if defined(NAVMC_RNG_AVX2)
+namespace {
+// Eight Philox4x32-10 blocks in one AVX2 vector per counter word, selected at
+// run time on CPUs that have AVX2 (integer arithmetic only: the same bits as
+// the SSE2 and scalar paths, tested against philox4x32_10). Counters
+// lo[j], hi[j] = block index of block j; out = the 16 words of the blocks in
+// stream order.
+__attribute__((target("avx2"))) void philox8_avx2(const std::uint32_t* lo, const std::uint32_t* hi,
+                                                  std::uint32_t trial, std::uint32_t stream, std::uint32_t k0,
+                                                  std::uint32_t k1, std::uint64_t* out) {
+  __m256i c0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lo));
+  __m256i c1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(hi));
+  __m256i c2 = _mm256_set1_epi32(static_cast<int>(trial));
+  __m256i c3 = _mm256_set1_epi32(static_cast<int>(stream));
+  const __m256i m0 = _mm256_set1_epi32(static_cast<int>(kPhiloxM0)), m1 = _mm256_set1_epi32(static_cast<int>(kPhiloxM1));
+  for (int r = 0; r < 10; ++r) {
+    if (r > 0) {
+      k0 += kPhiloxW0;
+      k1 += kPhiloxW1;
+    }
+    // 32 x 32 -> 64 products of the even and odd elements; hi and lo halves by blends.
+    const __m256i pe0 = _mm256_mul_epu32(c0, m0), po0 = _mm256_mul_epu32(_mm256_srli_epi64(c0, 32), m0);
+    const __m256i pe1 = _mm256_mul_epu32(c2, m1), po1 = _mm256_mul_epu32(_mm256_srli_epi64(c2, 32), m1);
+    const __m256i hi0 = _mm256_blend_epi32(_mm256_srli_epi64(pe0, 32), po0, 0xAA);
+    const __m256i lo0 = _mm256_blend_epi32(pe0, _mm256_slli_epi64(po0, 32), 0xAA);
+    const __m256i hi1 = _mm256_blend_epi32(_mm256_srli_epi64(pe1, 32), po1, 0xAA);
+    const __m256i lo1 = _mm256_blend_epi32(pe1, _mm256_slli_epi64(po1, 32), 0xAA);
+    const __m256i K0 = _mm256_set1_epi32(static_cast<int>(k0)), K1 = _mm256_set1_epi32(static_cast<int>(k1));
+    c0 = _mm256_xor_si256(_mm256_xor_si256(hi1, c1), K0);
+    c1 = lo1;
+    c2 = _mm256_xor_si256(_mm256_xor_si256(hi0, c3), K1);
+    c3 = lo0;
+  }
+  // Words of block b: (w1 << 32 | w0), (w3 << 32 | w2). In-lane unpacks give,
+  // per 128-bit lane (blocks 0-3 and 4-7), the pairs of each block.
+  const __m256i lo01 = _mm256_unpacklo_epi32(c0, c1), hi01 = _mm256_unpackhi_epi32(c0, c1);
+  const __m256i lo23 = _mm256_unpacklo_epi32(c2, c3), hi23 = _mm256_unpackhi_epi32(c2, c3);
+  const __m256i a = _mm256_unpacklo_epi64(lo01, lo23);  // blocks 0 | 4
+  const __m256i b = _mm256_unpackhi_epi64(lo01, lo23);  // blocks 1 | 5
+  const __m256i c = _mm256_unpacklo_epi64(hi01, hi23);  // blocks 2 | 6
+  const __m256i d = _mm256_unpackhi_epi64(hi01, hi23);  // blocks 3 | 7
+  __m256i* o = reinterpret_cast<__m256i*>(out);
+  _mm256_storeu_si256(o + 0, _mm256_permute2x128_si256(a, b, 0x20));
+  _mm256_storeu_si256(o + 1, _mm256_permute2x128_si256(c, d, 0x20));
+  _mm256_storeu_si256(o + 2, _mm256_permute2x128_si256(a, b, 0x31));
+  _mm256_storeu_si256(o + 3, _mm256_permute2x128_si256(c, d, 0x31));
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}
+const bool kHasAvx2 = cpu_has_avx2();
+}  // namespace
+#endif
+
 void Rng::refill() {
   // kBlocks independent Philox evaluations of counters next_block_ ... + kBlocks - 1.
   // The SSE2 path (x86-64 baseline) runs four blocks per vector; it computes
   // the same bits as philox4x32_10 (tested against it).
+#if defined(NAVMC_RNG_AVX2)
+  static_assert(kBlocks == 8);
+  if (kHasAvx2) {
+    alignas(32) std::uint32_t lo[8], hi[8];
+    for (int j = 0; j < 8; ++j) {
+      const std::uint64_t b = next_block_ + static_cast<std::uint64_t>(j);
+      lo[j] = static_cast<std::uint32_t>(b);
+      hi[j] = static_cast<std::uint32_t>(b >> 32);
+    }
+    philox8_avx2(lo, hi, trial_, stream_, key_[0], key_[1], buffer_.data());
+    next_block_ += kBlocks;
+    pos_ = 0;
+    return;
+  }
+#endif
 #if defined(__SSE2__) && !defined(NAVMC_RNG_SCALAR)
   static_assert(kBlocks % 4 == 0);
   constexpr int V = kBlocks / 4;
@@ -118,15 +194,14 @@ void Rng::refill() {
     }
   }
   for (int v = 0; v < V; ++v) {
-    alignas(16) std::uint32_t w[4][4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(w[0]), c0[v]);
-    _mm_store_si128(reinterpret_cast<__m128i*>(w[1]), c1[v]);
-    _mm_store_si128(reinterpret_cast<__m128i*>(w[2]), c2[v]);
-    _mm_store_si128(reinterpret_cast<__m128i*>(w[3]), c3[v]);
-    for (int j = 0; j < 4; ++j) {
-      buffer_[static_cast<std::size_t>(2 * (4 * v + j))] = (static_cast<std::uint64_t>(w[1][j]) << 32) | w[0][j];
-      buffer_[static_cast<std::size_t>(2 * (4 * v + j) + 1)] = (static_cast<std::uint64_t>(w[3][j]) << 32) | w[2][j];
-    }
+    // Words of block b: (w1 << 32 | w0), (w3 << 32 | w2), by unpacking the lanes.
+    const __m128i lo01 = _mm_unpacklo_epi32(c0[v], c1[v]), hi01 = _mm_unpackhi_epi32(c0[v], c1[v]);
+    const __m128i lo23 = _mm_unpacklo_epi32(c2[v], c3[v]), hi23 = _mm_unpackhi_epi32(c2[v], c3[v]);
+    __m128i* o = reinterpret_cast<__m128i*>(buffer_.data() + 8 * v);
+    _mm_storeu_si128(o + 0, _mm_unpacklo_epi64(lo01, lo23));
+    _mm_storeu_si128(o + 1, _mm_unpackhi_epi64(lo01, lo23));
+    _mm_storeu_si128(o + 2, _mm_unpacklo_epi64(hi01, hi23));
+    _mm_storeu_si128(o + 3, _mm_unpackhi_epi64(hi01, hi23));
   }
 #else
   std::uint32_t c0[kBlocks], c1[kBlocks], c2[kBlocks], c3[kBlocks];

@@ -21,9 +21,10 @@
 // sub-streams of a stream (Rng::substream), so that a sensor given one stream
 // can give each of its terms its own.
 //
-// Speed: blocks are generated eight at a time, four per SSE2 vector on
-// x86-64; other targets (or -DNAVMC_RNG_SCALAR) run the portable scalar code,
-// which gives the same bits. Measured on the (shared) development machine:
+// Speed: blocks are generated eight at a time: in one AVX2 vector on x86-64
+// CPUs that have AVX2 (chosen at run time), else four per SSE2 vector; other
+// targets (or -DNAVMC_RNG_SCALAR) run the portable scalar code. All three give
+// the same bits (integer arithmetic only). Measured on the (shared) development machine:
 // about 3-5 ns per 64-bit word and 5-7 ns per normal.
 //
 // Word sequence of a stream: block b = philox(key, [b_lo, b_hi, trial,

@@ -5,4 +5,5 @@ navmc_test(test_nav_filter
     ${CMAKE_CURRENT_LIST_DIR}/test_error_model.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_kalman.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_filter.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_fast_paths.cpp
   LIBS navmc::nav)
