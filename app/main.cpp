@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "app/bench.hpp"
 #include "app/commands.hpp"
 #include "app/sweep.hpp"
 #include "navmc/version.hpp"
@@ -88,6 +89,27 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("-o,--output", plot_dir, "Output directory (default: beside the file)");
   plot_cmd->footer("Example:\n  navmc plot results/default.h5 -o figures/");
 
+  BenchCommand bench;
+  auto* bench_cmd = app.add_subcommand("bench", "Measure ns per trial-epoch per core, thread scaling and peak memory");
+  bench_cmd->add_option("scenario", bench.scenario, "Scenario YAML file (default: the installed default.yaml)");
+  bench_cmd->add_option("-o,--output", bench.output, "CSV file (default results/bench.csv)");
+  bench_cmd->add_option("--states", bench.states, "filter.states values (default: biases scale_factors cross_couplings)");
+  bench_cmd->add_option("--interval", bench.intervals, "filter.covariance_interval values (default: 1 10)");
+  bench_cmd->add_option("--trials", bench.trials_per_thread, "Trials per thread in each timing run (default 4)");
+  bench_cmd->add_option("--repeats", bench.repeats, "Timing runs per point, best reported (default 3)");
+  bench_cmd->add_option("--threads", bench.max_threads, "Scaling from 1 to this many threads (default 2)");
+  bench_cmd->add_option("--rss-trials", bench.rss_trials, "Trial counts of the memory runs (default 1000 10000)");
+  bench_cmd->add_option("--rss-duration", bench.rss_duration, "Scenario duration of the memory runs (default 1 min)");
+  bench_cmd->add_flag("--no-rss", bench.no_rss, "Skip the memory runs");
+  bench_cmd->add_flag("--accuracy", bench.accuracy,
+                      "Instead of timing: ensemble sigma, RMS and ANEES of each --interval (default 10 20 50 100) vs 1");
+  bench_cmd->add_option("--accuracy-trials", bench.accuracy_trials, "Trials of the accuracy runs (default: the scenario's)");
+  bench_cmd->add_option("--set", bench.set, "Override a scenario key for every run: key.path=value");
+  bench_cmd->footer(
+      "Examples:\n  navmc bench\n  navmc bench --states biases --interval 1 10 20 --no-rss\n"
+      "  navmc bench scenarios/aircraft.yaml -o results/bench-aircraft.csv\n"
+      "  navmc bench --accuracy --interval 10 20 -o results/bench-accuracy.csv");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -101,6 +123,7 @@ int main(int argc, char** argv) {
   if (*check_cmd) return cmd_check(check_scenario, check_set);
   if (*allan_cmd) return cmd_allan(allan);
   if (*plot_cmd) return cmd_plot(plot_file, plot_dir);
+  if (*bench_cmd) return cmd_bench(bench);
   if (*sweep_cmd) {
     if (sweep_trials >= 0) sweep.trials = sweep_trials;
     if (sweep_seed >= 0) sweep.seed = static_cast<std::uint64_t>(sweep_seed);
