@@ -28,7 +28,13 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-void error_line(const std::string& msg) { std::fprintf(stderr, "navmc: error: %s\n", msg.c_str()); }
+// One line, always: library messages (HDF5's I/O errors embed ctime()) may hold newlines.
+void error_line(std::string msg) {
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+  for (char& ch : msg)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  std::fprintf(stderr, "navmc: error: %s\n", msg.c_str());
+}
 
 // Output target: refuse to overwrite without --force; the directory must be
 // creatable. Errors here are bad input (exit 2), found before any work.
@@ -84,6 +90,7 @@ void install_signal_handlers() {
 int cmd_check(const std::string& scenario, const std::vector<std::string>& set) {
   try {
     const Scenario s = load_scenario(scenario, set);
+    if (s.has_checks) validate_checks(s.checks, make_layout(s));
     (void)sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);  // trajectory errors too
     std::cout << describe(s);
     std::cout << "# OK: " << scenario << " is valid\n";
@@ -105,6 +112,7 @@ int cmd_run(const RunCommand& c) {
     if (c.trials) set.push_back("trials=" + std::to_string(*c.trials));
     if (c.seed) set.push_back("seed=" + std::to_string(*c.seed));
     s = load_scenario(c.scenario, set);
+    if (s.has_checks) validate_checks(s.checks, make_layout(s));  // a bad declaration is bad input
     out = prepare_output(c.output, "results/" + s.name + ".h5", c.force);
   } catch (const ConfigError& e) {
     error_line(e.what());

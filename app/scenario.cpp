@@ -297,6 +297,16 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
     model["imu"].fail("the filter's IMU rate must equal the IMU's rate");
   if (s.gnss.enabled && !gnss_node) root.fail("gnss is enabled but has no settings");
+  // A single first-order Gauss-Markov state decays to zero mean: it cannot
+  // carry a constant turn-on bias, and a filter that models one so is
+  // overconfident (measured: mean NIS 35 with tactical-grade turn-on biases).
+  if (fs_.bias_model == FilterBiasModel::gauss_markov) {
+    for (const sim::SensorSpec* t : std::initializer_list<const sim::SensorSpec*>{&fs_.model_imu.accel, &fs_.model_imu.gyro})
+      if ((t->bias.sigma.array() != 0.0).any() || (t->bias.value.array() != 0.0).any())
+        f["bias_model"].fail(std::string("gauss_markov cannot model the turn-on bias of filter.model.imu.") +
+                             (t == &fs_.model_imu.accel ? "accel" : "gyro") +
+                             ".bias (a decaying state loses it); use random_walk or set that bias to 0");
+  }
   if (auto c = root.get("checks")) {
     s.checks = parse_checks(*c);
     s.has_checks = true;

@@ -45,7 +45,24 @@
 /// binomial(K, 0.95)/K, widened by the correlation between neighbouring epochs.
 /// The default 0.90 is 2.3 standard deviations below 0.95 for K = 100 independent
 /// epochs (3.2 for K = 200); an overconfident filter is typically inside at almost
-/// no epoch.
+/// no epoch. What counts is the number of *independent* epochs, not K: the ANEES of
+/// neighbouring epochs is correlated as the errors are, and more trials do not
+/// help (each epoch is inside with probability 0.95 whatever N). With errors
+/// correlated over tau seconds, a run of T seconds holds about T / tau independent
+/// epochs; with 10 of them, 90% allows one epoch outside and a consistent filter
+/// fails with probability 9%. Sample epochs further apart than tau, or run longer:
+/// the binomial(K_eff, 0.05) tail above (1 - required_share) K_eff is the
+/// false-failure probability of your test.
+///
+/// Using it from your own project (after `cmake --install` of navmc):
+/// @code{.cmake}
+/// find_package(navmc 0.1 REQUIRED)            # CMAKE_PREFIX_PATH = the install prefix
+/// target_link_libraries(my_tests PRIVATE navmc::analysis GTest::gtest_main)
+/// @endcode
+/// navmc::analysis brings Eigen and C++20; include headers by their repository
+/// path, e.g. `#include "analysis/metrics/consistency.hpp"`. For per-component
+/// ensemble statistics (mean, RMS, predicted sigma, several NEES blocks) see
+/// `analysis/metrics/ensemble.hpp` (EnsembleAccumulator), which navmc itself uses.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -128,6 +145,11 @@ class EpochAverage {
   [[nodiscard]] double inside_share(double confidence = 0.95) const;
   /// Mean over all values of all epochs, and its interval: the values of a consistent
   /// filter's NIS are independent in time, so sum ~ chi-square(total count * dof).
+  /// For NIS only: NEES values of neighbouring epochs are correlated (so are the
+  /// estimation errors), and the interval would be far too narrow for them. With
+  /// M updates x N trials the interval is very tight (about +-3.3 sqrt(2 dof / (M N))
+  /// at 99.9%), so it detects small mismatches; its 95% version fails a consistent
+  /// filter 5% of the time by construction: a test should assert a wider one.
   [[nodiscard]] double overall_mean() const;
   [[nodiscard]] int total_count() const;
   [[nodiscard]] Interval overall_bounds(double confidence = 0.95) const;

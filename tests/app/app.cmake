@@ -4,3 +4,16 @@ add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenario
 set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)
 navmc_test(test_engine SOURCES app/test_engine.cpp LIBS navmc::runner)
 navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::runner)
+# Consistency gate (app/checks.cpp): parsing and evaluation, then the real binary.
+navmc_test(test_checks SOURCES app/test_checks.cpp LIBS navmc::runner)
+add_test(NAME check_gate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/check_gate.sh $<TARGET_FILE:navmc>
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/checks)
+set_tests_properties(check_gate PROPERTIES TIMEOUT 300)
+# The installed package: cmake --install into a temporary prefix, then a project
+# outside the tree (tests/install/consumer) does find_package(navmc).
+add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
+  -DNAVMC_BUILD_DIR=${PROJECT_BINARY_DIR} -DNAVMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_package -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+  -DEigen3_DIR=${Eigen3_DIR} -DBUILD_TYPE=$<CONFIG> -DSANITIZE=${NAVMC_SANITIZE}
+  -P ${PROJECT_SOURCE_DIR}/tests/install/install_test.cmake)
+set_tests_properties(install_package PROPERTIES TIMEOUT 300)
