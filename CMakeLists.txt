@@ -31,12 +31,31 @@ endif()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/navmc/version.hpp @ONLY)
 
+include(GNUInstallDirs)  # install destinations, used by nav/ and analysis/
 add_subdirectory(nav)
 add_subdirectory(sim)
 add_subdirectory(analysis)
 add_subdirectory(app)
 
+# Package: `cmake --install` gives lib/, include/navmc/ and lib/cmake/navmc/ with
+# navmcConfig.cmake, so a user's project does find_package(navmc) and links
+# navmc::nav and navmc::analysis (tests/install/ builds such a project).
+include(CMakePackageConfigHelpers)
+set(NAVMC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/navmc)
+install(EXPORT navmcTargets NAMESPACE navmc:: DESTINATION ${NAVMC_CMAKE_DIR})
+configure_package_config_file(cmake/navmcConfig.cmake.in ${PROJECT_BINARY_DIR}/navmcConfig.cmake
+  INSTALL_DESTINATION ${NAVMC_CMAKE_DIR})
+# 0.x: a minor version may change the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/navmcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/navmcConfig.cmake ${PROJECT_BINARY_DIR}/navmcConfigVersion.cmake
+  DESTINATION ${NAVMC_CMAKE_DIR})
+
 if(NAVMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+option(NAVMC_FUZZ "Build the libFuzzer target for the scenario loader (clang++ only; tools/fuzz.sh)" OFF)
+if(NAVMC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

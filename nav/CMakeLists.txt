@@ -12,3 +12,17 @@ target_include_directories(navmc_nav PUBLIC
 target_link_libraries(navmc_nav PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:navmc_options>)
 target_compile_features(navmc_nav PUBLIC cxx_std_20)
 include(filter/sources.cmake OPTIONAL)
+
+# Install: the library and its headers, exported as navmc::nav (see the
+# top-level CMakeLists.txt for the package files). Headers keep their
+# repository paths under include/navmc, so `#include "nav/core/earth.hpp"`
+# works the same in the tree and installed.
+set_target_properties(navmc_nav PROPERTIES EXPORT_NAME nav)
+install(TARGETS navmc_nav EXPORT navmcTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES core/constants.hpp core/earth.hpp core/rotation.hpp DESTINATION include/navmc/nav/core)
+install(FILES ins/mechanization.hpp ins/error_state.hpp ins/error_model.hpp DESTINATION include/navmc/nav/ins)
+install(FILES gnss/loosely_coupled.hpp DESTINATION include/navmc/nav/gnss)
+install(FILES filter/ins_gnss_filter.hpp filter/kalman.hpp DESTINATION include/navmc/nav/filter)
