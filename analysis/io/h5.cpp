@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <numeric>
@@ -28,6 +29,17 @@ std::string hdf5_message() {
   return deepest;
 }
 
+// Set by the first failed write, flush or close. HDF5 1.10 is not safe to use
+// on a file after a failed write: closing its remaining datasets can crash
+// (seen: H5D_close after a failed flush of the sieve buffer when the disk is
+// full). From then on Handle::reset releases nothing; the process reports the
+// error and removes the temporary file (AtomicFile) without touching HDF5.
+std::atomic<bool> g_write_failed{false};
+std::mutex g_failure_mutex;
+std::string g_first_failure;  // HDF5's message of the first failed close
+
+[[noreturn]] void fail_write(const std::string& what, const std::string& object, const std::string& file);
+
 [[noreturn]] void fail_at(const std::string& what, const std::string& object,
                           const std::string& file) {
   std::string msg = "HDF5: " + what;
@@ -36,6 +48,11 @@ std::string hdf5_message() {
   const std::string detail = hdf5_message();
   if (!detail.empty()) msg += ": " + detail;
   throw Error(msg);
+}
+
+[[noreturn]] void fail_write(const std::string& what, const std::string& object, const std::string& file) {
+  g_write_failed.store(true);
+  fail_at(what, object, file);
 }
 
 hsize_t element_count(const Shape& shape) {
@@ -104,7 +121,13 @@ Handle make_dcpl(const Shape& chunk, const DatasetOptions& options) {
 
 void silence_errors() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] {
+    // No cleanup at exit: after a failed write (g_write_failed) the library's
+    // own H5_term_library crashes closing the file. navmc closes every file it
+    // opens through its handles, so nothing is left for that cleanup to do.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
 }
 
 // ---------------------------------------------------------------- Handle
@@ -121,8 +144,14 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 
 bool Handle::valid() const { return id_ >= 0 && H5Iis_valid(id_) > 0; }
 
+bool write_failed() { return g_write_failed.load(); }
+
 void Handle::reset() noexcept {
-  if (valid() && closer_ != nullptr) closer_(id_);
+  if (!g_write_failed.load() && valid() && closer_ != nullptr && closer_(id_) < 0) {
+    const std::lock_guard<std::mutex> lock(g_failure_mutex);
+    g_first_failure = hdf5_message();
+    g_write_failed.store(true);
+  }
   id_ = H5I_INVALID_HID;
 }
 
@@ -149,7 +178,7 @@ void Object::write_attr(const std::string& key, hid_t file_type, hid_t mem_type,
                     H5Aclose);
   if (attr.get() < 0) fail("cannot create attribute", where);
   if (element_count(shape) > 0 && H5Awrite(attr.get(), mem_type, data) < 0)
-    fail("cannot write attribute", where);
+    fail_write("cannot write attribute", where, file_ ? *file_ : std::string("?"));
 }
 
 Handle Object::open_attr(const std::string& key) const {
@@ -329,7 +358,7 @@ void AppendableDataset::append(const std::int64_t* row) {
 void AppendableDataset::append_raw(const void* row, hid_t mem_type) {
   Shape dims{rows_ + 1};
   dims.insert(dims.end(), row_shape_.begin(), row_shape_.end());
-  if (H5Dset_extent(h_.get(), dims.data()) < 0) fail("cannot extend dataset", path_);
+  if (H5Dset_extent(h_.get(), dims.data()) < 0) fail_write("cannot extend dataset", path_, file_ ? *file_ : std::string("?"));
   const Handle file_space(H5Dget_space(h_.get()), H5Sclose);
   Shape start(dims.size(), 0);
   start[0] = rows_;
@@ -340,7 +369,7 @@ void AppendableDataset::append_raw(const void* row, hid_t mem_type) {
     fail("cannot select a row of", path_);
   const Handle mem_space = make_space(count);
   if (H5Dwrite(h_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, row) < 0)
-    fail("cannot append a row to", path_);
+    fail_write("cannot append a row to", path_, file_ ? *file_ : std::string("?"));
   ++rows_;
 }
 
@@ -428,7 +457,7 @@ Dataset Group::write_raw(const std::string& name, hid_t file_type, hid_t mem_typ
   if (d.get() < 0) fail("cannot create dataset " + shape_text(shape), where);
   if (element_count(shape) > 0 &&
       H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail("cannot write dataset", where);
+    fail_write("cannot write dataset", where, file_ ? *file_ : std::string("?"));
   return Dataset(std::move(d), file_, where);
 }
 
@@ -558,7 +587,7 @@ File File::create(const std::filesystem::path& path, bool overwrite) {
   const Handle fapl = strong_close_fapl();
   Handle f(H5Fcreate(path.c_str(), overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()),
            H5Fclose);
-  if (f.get() < 0) fail_at("cannot create file", "", path.string());
+  if (f.get() < 0) fail_at("cannot create file", "", path.string());  // nothing open to poison
   return File(std::move(f), path);
 }
 
@@ -585,16 +614,25 @@ File::~File() {
 
 void File::flush() {
   if (!file_.valid()) return;
-  if (H5Fflush(file_.get(), H5F_SCOPE_LOCAL) < 0) fail_at("cannot flush file", "", path_.string());
+  if (H5Fflush(file_.get(), H5F_SCOPE_LOCAL) < 0) fail_write("cannot flush file", "", path_.string());
 }
 
 void File::close() {
   if (!file_.valid()) return;
+  if (write_failed()) {  // see g_write_failed: leave HDF5 alone
+    file_ = Handle();
+    std::string detail;
+    {
+      const std::lock_guard<std::mutex> lock(g_failure_mutex);
+      detail = g_first_failure;
+    }
+    throw Error("HDF5: cannot write '" + path_.string() + "'" + (detail.empty() ? "" : ": " + detail));
+  }
   root_.h_.reset();
   const hid_t id = file_.get();
   const herr_t status = H5Fclose(id);
   file_ = Handle();  // already closed
-  if (status < 0) fail_at("cannot close file", "", path_.string());
+  if (status < 0) fail_write("cannot close file", "", path_.string());
 }
 
 // ---------------------------------------------------------------- AtomicFile
@@ -602,13 +640,19 @@ void File::close() {
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   temp_ = target_;
   temp_ += ".tmp." + std::to_string(static_cast<long long>(::getpid()));
-  file_ = File::create(temp_, /*overwrite=*/true);
+  try {
+    file_ = File::create(temp_, /*overwrite=*/true);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);  // whatever stands at the temporary's name is ours to remove
+    throw;
+  }
 }
 
 AtomicFile::~AtomicFile() {
   if (committed_) return;
   try {
-    file_.close();
+    if (!write_failed()) file_.close();  // after a failed write HDF5 is left alone (see g_write_failed)
   } catch (...) {  // nothing to do: the temporary is removed below
   }
   std::error_code ec;

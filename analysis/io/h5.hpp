@@ -37,6 +37,12 @@ class Error : public std::runtime_error {
 /// Switches off HDF5's automatic error printing (done by every File factory).
 void silence_errors();
 
+/// True once a write, flush or close has failed in this process. HDF5 1.10
+/// can crash closing the other objects of a file after a failed write, so
+/// from then on no identifier is released (the process is expected to report
+/// the error and end; AtomicFile still removes its temporary file).
+[[nodiscard]] bool write_failed();
+
 /// Owns one HDF5 identifier; closes it with the matching H5?close.
 class Handle {
  public:

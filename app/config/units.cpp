@@ -64,10 +64,18 @@ constexpr UnitDef kUnits[] = {
     {"kn", 1852.0 / 3600.0, dims::velocity},
 };
 
-Dim add(Dim a, Dim b) { return {a.m2 + b.m2, a.s2 + b.s2, a.rad2 + b.rad2}; }
+// Dimension exponents (doubled) stay within +-kMaxPower, so that no sum or
+// product of them can overflow an int, however long the unit expression.
+constexpr int kMaxPower = 4096;
+Dim add(Dim a, Dim b) {
+  for (const int x : {a.m2, a.s2, a.rad2, b.m2, b.s2, b.rad2})
+    if (std::abs(x) > kMaxPower) throw UnitError("unit power out of range");
+  return {a.m2 + b.m2, a.s2 + b.s2, a.rad2 + b.rad2};
+}
 Dim scale_dim(Dim a, double p) {
   auto sc = [&](int x) {
     const double v = x * p;
+    if (!(std::abs(v) <= kMaxPower)) throw UnitError("unit power out of range");
     const long r = std::lround(v);
     if (std::abs(v - static_cast<double>(r)) > 1e-9) throw UnitError("unit power gives a fractional dimension");
     return static_cast<int>(r);
@@ -103,10 +111,15 @@ class UnitParser {
     return pos_ < s_.size() && s_[pos_] == c;
   }
   Value expr() {
+    // Parentheses and sqrt( recurse: bound the depth (a stack overflow otherwise).
+    if (++depth_ > kMaxDepth) throw UnitError("unit expression nested too deeply");
     Value v = factor();
     for (;;) {
       skip_ws();
-      if (pos_ >= s_.size() || s_[pos_] == ')') return v;
+      if (pos_ >= s_.size() || s_[pos_] == ')') {
+        --depth_;
+        return v;
+      }
       char op = s_[pos_];
       if (op == '/' || op == '*' || op == '.') {
         ++pos_;
@@ -170,8 +183,10 @@ class UnitParser {
     throw UnitError("unknown unit '" + std::string(name) + "'");
   }
 
+  static constexpr int kMaxDepth = 32;
   std::string_view s_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 std::string trim(std::string_view s) {

@@ -1,0 +1,15 @@
+# libFuzzer target for the scenario loader and unit parser (configure with
+# -DNAVMC_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++; tools/fuzz.sh does it).
+# Every navmc library is compiled with coverage instrumentation for the fuzzer
+# (-fsanitize=fuzzer-no-link); add -DNAVMC_SANITIZE=ON for ASan + UBSan.
+# yaml-cpp and HDF5 come from Debian uninstrumented and are linked normally.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "NAVMC_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+target_compile_options(navmc_options INTERFACE -fsanitize=fuzzer-no-link)
+
+add_executable(fuzz_scenario fuzz_scenario.cpp)
+target_link_libraries(fuzz_scenario PRIVATE navmc::runner navmc_options)
+target_compile_definitions(fuzz_scenario PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
+set_target_properties(fuzz_scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

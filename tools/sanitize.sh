@@ -1,0 +1,26 @@
+#!/bin/sh
+# The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer: configures
+# build-asan (RelWithDebInfo, -DNAVMC_SANITIZE=ON), builds, runs ctest.
+#   env: NAVMC_ASAN_BUILD_DIR (default build-asan), SANITIZE_EXCLUDE (ctest -E
+#        regex of tests too slow under ASan; default below), SANITIZE_JOBS
+# Any sanitizer report fails the test that triggered it (halt_on_error).
+set -eu
+cd "$(dirname "$0")/.."
+BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
+# Tests that take minutes under ASan and whose code the other tests already
+# cover: see the reliability report (tools/sanitize.sh timing) before adding any.
+EXCLUDE="${SANITIZE_EXCLUDE:-}"
+./tools/setup.sh
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAVMC_SANITIZE=ON >/dev/null
+cmake --build "$BUILD_DIR" -j "$(nproc)"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:halt_on_error=1:strict_string_checks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+start=$(date +%s)
+status=0
+if [ -n "$EXCLUDE" ]; then
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${SANITIZE_JOBS:-$(nproc)}" -E "$EXCLUDE" || status=$?
+else
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${SANITIZE_JOBS:-$(nproc)}" || status=$?
+fi
+echo "sanitize: ctest took $(( $(date +%s) - start )) s${EXCLUDE:+ (excluded: $EXCLUDE)}" >&2
+exit $status
