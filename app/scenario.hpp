@@ -37,7 +37,10 @@ struct FilterSpec {
   nav::Discretization discretization = nav::Discretization::trapezoidal;
   nav::GravityGradient gravity_gradient = nav::GravityGradient::full;
   FilterBiasModel bias_model = FilterBiasModel::random_walk;
-  int covariance_interval = 1;          // propagate P every k IMU steps [-]
+  // Propagate P every k IMU steps [-]. 10 by measurement (`navmc bench
+  // --accuracy`, README "Performance"): on the default scenario it changes the
+  // ensemble sigma by < 1e-5 relative and cuts the cost per epoch by 3x; 1 is exact.
+  int covariance_interval = 10;
   bool use_velocity = true;             // fuse GNSS velocity as well as position
   double gate_probability = 0.0;        // chi-square innovation gate; 0 = off [-]
   sim::ImuSpec model_imu;               // filter.model.imu (defaults to imu: matched)

@@ -22,9 +22,11 @@ constexpr double kSeriesAngle = 0.05;
 RodriguesCoefficients rodrigues_from_square(double x2) {
   if (x2 < kSeriesAngle * kSeriesAngle) {
     // Horner forms of  sum (-x^2)^k / (2k+1)!,  / (2k+2)!,  / (2k+3)!,  k = 0..4
-    const double a = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
-    const double b = 0.5 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
-    const double c = (1.0 / 6.0) * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0))));
+    // (multiplications by constant reciprocals: a chain of divisions would be
+    // the critical path of the whole step)
+    const double a = 1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0))));
+    const double b = 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
+    const double c = (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0) * (1.0 - x2 * (1.0 / 110.0)))));
     return {a, b, c};
   }
   return rodrigues_coefficients(std::sqrt(x2));
@@ -35,8 +37,8 @@ void earth_angle(double dt, double& c, double& s) {
   const double a = wgs84::omega_ie * dt;
   const double a2 = a * a;
   if (a2 < kSeriesAngle * kSeriesAngle) {
-    c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)));
-    s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
+    c = 1.0 - a2 * (1.0 / 2.0) * (1.0 - a2 * (1.0 / 12.0) * (1.0 - a2 * (1.0 / 30.0) * (1.0 - a2 * (1.0 / 56.0))));
+    s = a * (1.0 - a2 * (1.0 / 6.0) * (1.0 - a2 * (1.0 / 20.0) * (1.0 - a2 * (1.0 / 42.0) * (1.0 - a2 * (1.0 / 72.0)))));
   } else {
     c = std::cos(a);
     s = std::sin(a);
@@ -123,10 +125,10 @@ NavState mechanize(const NavState& old, const ImuIncrement& inc, double dt) {
   const Vector3d& dv = inc.dv_ib_b;
   const Vector3d axdv = alpha.cross(dv);
   const Vector3d u = dv + k.b * axdv + k.c * alpha.cross(axdv);
-  const Vector3d w = (-0.5 * dt) * dv - (dt / 3.0) * axdv;
+  const Vector3d w = (-0.5 * dt) * dv - (dt * (1.0 / 3.0)) * axdv;
   const Vector3d Cw = old.C_b_e * w;
   const Vector3d Cdv = old.C_b_e * dv;
-  const Vector3d dv_ib_e = old.C_b_e * u + omega_times(Cw + (dt / 6.0 * dt) * omega_times(Cdv));
+  const Vector3d dv_ib_e = old.C_b_e * u + omega_times(Cw + (dt * dt * (1.0 / 6.0)) * omega_times(Cdv));
 
   // Velocity: v(+) = v(-) + (f + g - 2 Omega_ie v(-)) dt
   s.v_eb_e = old.v_eb_e + dv_ib_e + (gravity_ecef(old.r_eb_e) - 2.0 * omega_times(old.v_eb_e)) * dt;
