@@ -19,7 +19,7 @@ include(config/trajectory.cmake OPTIONAL)
 include(config/sensors.cmake OPTIONAL)
 
 # The engine: scenario assembly, Monte-Carlo runner, subcommands.
-add_library(navmc_runner scenario.cpp runner.cpp commands.cpp checks.cpp sweep.cpp sweep_definition.cpp sweep_table.cpp bench.cpp)
+add_library(navmc_runner scenario.cpp runner.cpp commands.cpp checks.cpp sweep.cpp sweep_definition.cpp sweep_table.cpp bench.cpp effective.cpp)
 add_library(navmc::runner ALIAS navmc_runner)
 target_link_libraries(navmc_runner PUBLIC navmc::app PRIVATE navmc_options)
 

@@ -324,6 +324,8 @@ std::string describe(const Scenario& s) {
   os << "\n# filter: " << nav::state_count(s.filter.states) << " states\n"
      << "# values below are as written (units as given); SI inside\n"
      << s.resolved_yaml;
+  if (!s.resolved_yaml.empty() && s.resolved_yaml.back() != '\n') os << "\n";
+  os << "---\n" << describe_effective(s);
   return os.str();
 }
 

@@ -87,7 +87,11 @@ Scenario scenario_from_tree(const TreePtr& merged, const std::string& source_fil
 /// The merged tree of a file (includes + --set), before presets are expanded.
 TreePtr load_scenario_tree(const std::string& path, const std::vector<std::string>& set_overrides = {});
 
-/// Human-readable resolved scenario for `navmc check` (units shown).
+/// Human-readable resolved scenario for `navmc check` (units shown): the
+/// resolved YAML as written, then describe_effective().
 std::string describe(const Scenario& s);
+/// Every key with the value navmc uses (absent keys: their defaults; presets
+/// expanded), as scenario YAML in engineering units (effective.cpp).
+std::string describe_effective(const Scenario& s);
 
 }  // namespace navmc::app

@@ -17,3 +17,4 @@ add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
   -DEigen3_DIR=${Eigen3_DIR} -DBUILD_TYPE=$<CONFIG> -DSANITIZE=${NAVMC_SANITIZE}
   -P ${PROJECT_SOURCE_DIR}/tests/install/install_test.cmake)
 set_tests_properties(install_package PROPERTIES TIMEOUT 300)
+navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::runner)

@@ -1,0 +1,180 @@
+// `navmc check`: every key of the scenario with the value navmc uses, absent
+// keys with their defaults, in the units a navigation engineer reads them in
+// (the numbers inside are SI; see scenario.hpp). The block is valid scenario
+// YAML: each quantity is written as "<number> <unit>".
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "app/scenario.hpp"
+
+namespace navmc::app {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kG0 = 9.80665;  // the unit "g" of units.cpp [m/s^2]
+
+// One quantity: SI value / unit factor, shortest round-trip-safe text.
+std::string q(double si, double factor, const char* unit) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.9g", si / factor);
+  std::string s = buf;
+  if (unit[0] != '\0') s += std::string(" ") + unit;
+  return s;
+}
+
+std::string v3(const Eigen::Vector3d& v, double factor, const char* unit) {
+  return "[" + q(v(0), factor, unit) + ", " + q(v(1), factor, unit) + ", " + q(v(2), factor, unit) + "]";
+}
+
+std::string m3(const Eigen::Matrix3d& m, double factor, const char* unit) {
+  std::string s = "[";
+  for (int i = 0; i < 3; ++i) {
+    s += i ? ", [" : "[";
+    for (int j = 0; j < 3; ++j) s += (j ? ", " : "") + q(m(i, j), factor, unit);
+    s += "]";
+  }
+  return s + "]";
+}
+
+const char* yes(bool b) { return b ? "true" : "false"; }
+
+// The display units of one triad.
+struct TriadUnits {
+  double bias;
+  const char* bias_unit;
+  double rw;
+  const char* rw_unit;
+  double noise;
+  const char* noise_unit;
+  double increment;
+  const char* increment_unit;
+  double range;
+  const char* range_unit;
+};
+
+constexpr TriadUnits kAccelUnits{kG0 * 1e-6, "ug", kG0 * 1e-6 / 3600.0 * 60.0, "ug/sqrt(h)", kG0 * 1e-6, "ug/sqrt(Hz)",
+                                 1.0, "m/s", kG0, "g"};
+// Gyro: bias deg/h, rate random walk deg/h/sqrt(h), ARW deg/sqrt(h).
+constexpr TriadUnits kGyroUnits{kDeg / 3600.0, "deg/h", kDeg / 3600.0 / 60.0, "deg/h/sqrt(h)", kDeg / 60.0, "deg/sqrt(h)",
+                                kDeg, "deg", kDeg, "deg/s"};
+
+void triad(std::ostream& os, const std::string& ind, const char* name, const sim::SensorSpec& t, const TriadUnits& u) {
+  os << ind << name << ":\n";
+  const std::string in = ind + "  ";
+  os << in << "bias: {sigma: " << v3(t.bias.sigma, u.bias, u.bias_unit) << ", value: " << v3(t.bias.value, u.bias, u.bias_unit)
+     << "}\n";
+  if (t.bias_instability.correlation_time > 0.0)
+    os << in << "bias_instability: {sigma: " << v3(t.bias_instability.sigma, u.bias, u.bias_unit)
+       << ", correlation_time: " << q(t.bias_instability.correlation_time, 1.0, "s") << "}\n";
+  else
+    os << in << "# bias_instability: none\n";
+  os << in << "random_walk: " << v3(t.random_walk, u.rw, u.rw_unit) << "\n";
+  os << in << "noise: " << v3(t.noise, u.noise, u.noise_unit) << "\n";
+  os << in << "scale_factor: {sigma: " << v3(t.scale_factor.sigma, 1e-6, "ppm")
+     << ", value: " << v3(t.scale_factor.value, 1e-6, "ppm") << "}\n";
+  os << in << "cross_coupling: {sigma: " << m3(t.cross_coupling.sigma, 1e-6, "ppm")
+     << ", value: " << m3(t.cross_coupling.value, 1e-6, "ppm") << "}\n";
+  os << in << "quantization: " << v3(t.quantization, u.increment, u.increment_unit) << "  # 0: none\n";
+  os << in << "range: " << v3(t.range, u.range, u.range_unit) << "  # 0: unlimited\n";
+}
+
+void imu(std::ostream& os, const std::string& ind, const sim::ImuSpec& m) {
+  os << ind << "rate: " << q(m.rate_hz, 1.0, "Hz") << "\n";
+  triad(os, ind, "accel", m.accel, kAccelUnits);
+  triad(os, ind, "gyro", m.gyro, kGyroUnits);
+  const double dhg = kDeg / 3600.0 / kG0;
+  os << ind << "  g_sensitivity: {sigma: " << m3(m.gyro.g_sensitivity.sigma, dhg, "deg/h/g")
+     << ", value: " << m3(m.gyro.g_sensitivity.value, dhg, "deg/h/g") << "}\n";
+}
+
+void gnss(std::ostream& os, const std::string& ind, const sim::GnssSpec& g) {
+  os << ind << "enabled: " << yes(g.enabled) << "\n";
+  os << ind << "rate: " << q(g.rate_hz, 1.0, "Hz") << "\n";
+  os << ind << "position_noise: " << v3(g.position_noise, 1.0, "m") << "\n";
+  os << ind << "velocity: " << yes(g.velocity) << "\n";
+  os << ind << "velocity_noise: " << v3(g.velocity_noise, 1.0, "m/s") << "\n";
+  os << ind << "lever_arm: " << v3(g.lever_arm_b, 1.0, "m") << "\n";
+  if (g.correlated_position_error.correlation_time > 0.0)
+    os << ind << "correlated_position_error: {sigma: " << v3(g.correlated_position_error.sigma, 1.0, "m")
+       << ", correlation_time: " << q(g.correlated_position_error.correlation_time, 1.0, "s") << "}\n";
+  else
+    os << ind << "# correlated_position_error: none\n";
+  os << ind << "outages: [";
+  for (std::size_t i = 0; i < g.outages.size(); ++i)
+    os << (i ? ", " : "") << "{start: " << q(g.outages[i].start, 1.0, "s")
+       << ", duration: " << q(g.outages[i].duration, 1.0, "s") << "}";
+  os << "]\n";
+}
+
+void initial(std::ostream& os, const std::string& ind, const InitialErrorSpec& e) {
+  os << ind << "attitude: {sigma: " << v3(e.attitude_sigma, kDeg, "deg") << ", value: " << v3(e.attitude_value, kDeg, "deg")
+     << "}\n";
+  os << ind << "velocity: {sigma: " << v3(e.velocity_sigma, 1.0, "m/s") << ", value: " << v3(e.velocity_value, 1.0, "m/s")
+     << "}\n";
+  os << ind << "position: {sigma: " << v3(e.position_sigma, 1.0, "m") << ", value: " << v3(e.position_value, 1.0, "m")
+     << "}\n";
+}
+
+const char* name_of(nav::Architecture a) { return a == nav::Architecture::closed_loop ? "closed_loop" : "open_loop"; }
+const char* name_of(nav::StateSet s) {
+  return s == nav::StateSet::biases ? "biases" : (s == nav::StateSet::scale_factors ? "scale_factors" : "cross_couplings");
+}
+const char* name_of(nav::Discretization d) {
+  return d == nav::Discretization::first_order ? "first_order"
+                                               : (d == nav::Discretization::trapezoidal ? "trapezoidal" : "van_loan");
+}
+const char* name_of(nav::GravityGradient g) { return g == nav::GravityGradient::full ? "full" : "radial"; }
+const char* name_of(FilterBiasModel b) { return b == FilterBiasModel::random_walk ? "random_walk" : "gauss_markov"; }
+
+}  // namespace
+
+std::string describe_effective(const Scenario& s) {
+  std::ostringstream os;
+  os << "# Effective values: every key as navmc uses it, defaults filled in, presets\n"
+     << "# expanded (the same YAML keys; numbers converted to the units shown).\n";
+  os << "name: " << s.name << "\n";
+  os << "duration: " << q(s.duration, 1.0, "s") << "\n";
+  os << "trials: " << s.trials << "\n";
+  os << "seed: " << s.seed << "\n";
+  const sim::StartSpec& st = s.trajectory.start;
+  os << "trajectory:\n  start: {latitude: " << q(st.latitude, kDeg, "deg") << ", longitude: " << q(st.longitude, kDeg, "deg")
+     << ", height: " << q(st.height, 1.0, "m") << ", heading: " << q(st.heading, kDeg, "deg")
+     << ", pitch: " << q(st.pitch, kDeg, "deg") << ", roll: " << q(st.roll, kDeg, "deg")
+     << ", speed: " << q(st.speed, 1.0, "m/s") << "}\n";
+  os << "  # " << s.trajectory.segments.size() << " segments, " << s.trajectory.waypoints.size() << " waypoints"
+     << (s.trajectory.file.empty() ? "" : ", profile " + s.trajectory.file) << " (as written above)\n";
+  os << "  transition: " << q(s.trajectory.transition, 1.0, "s") << "\n";
+  os << "imu:\n";
+  imu(os, "  ", s.imu);
+  os << "gnss:\n";
+  gnss(os, "  ", s.gnss);
+  os << "initial_errors:\n";
+  initial(os, "  ", s.initial_errors);
+  const FilterSpec& f = s.filter;
+  os << "filter:\n"
+     << "  architecture: " << name_of(f.architecture) << "\n"
+     << "  states: " << name_of(f.states) << "  # " << nav::state_count(f.states) << " states\n"
+     << "  discretization: " << name_of(f.discretization) << "\n"
+     << "  gravity_gradient: " << name_of(f.gravity_gradient) << "\n"
+     << "  bias_model: " << name_of(f.bias_model) << "\n"
+     << "  covariance_interval: " << f.covariance_interval << "\n"
+     << "  use_velocity: " << yes(f.use_velocity) << "\n"
+     << (f.gate_probability > 0.0 ? "  gate: {probability: " + q(f.gate_probability, 1.0, "") + "}\n"
+                                  : std::string("  # gate: off (no innovation gate)\n"))
+     << "  model:\n    imu:\n";
+  imu(os, "      ", f.model_imu);
+  os << "    gnss:\n";
+  gnss(os, "      ", f.model_gnss);
+  os << "    initial_errors:\n";
+  initial(os, "      ", f.model_initial);
+  os << "output: {rate: " << q(s.output.rate_hz, 1.0, "Hz") << ", per_trial: " << yes(s.output.per_trial) << "}\n";
+  os << "# checks: " << (s.has_checks ? std::to_string(s.checks.size()) + " declared" : std::string("none declared"))
+     << " (--check applies the default gate when none are declared)\n";
+  return os.str();
+}
+
+}  // namespace navmc::app
