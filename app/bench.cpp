@@ -128,6 +128,18 @@ std::string fmt(const char* f, double v) {
 // covariance_interval = k and = 1; the ensemble statistics compared epoch by
 // epoch. A change of the filter's P shows in sigma (its predicted standard
 // deviation) and in the ANEES; a change of the estimates in the RMS error.
+// Opens the CSV (creating its directory); false after printing the error.
+bool open_csv(const fs::path& out, std::ofstream& csv) {
+  std::error_code ec;
+  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+  csv.open(out);
+  if (!csv) {
+    std::fprintf(stderr, "navmc: error: %s: cannot write\n", out.string().c_str());
+    return false;
+  }
+  return true;
+}
+
 int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std::string& date,
                   const std::string& machine, long cores) {
   std::vector<int> intervals;
@@ -135,13 +147,8 @@ int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std:
     if (k != 1) intervals.push_back(k);
   const std::vector<std::string> states = c.states.empty() ? std::vector<std::string>{"biases"} : c.states;
   const fs::path out = c.output == BenchCommand{}.output ? fs::path("results/bench-accuracy.csv") : fs::path(c.output);
-  std::error_code ec;
-  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-  std::ofstream csv(out);
-  if (!csv) {
-    std::fprintf(stderr, "navmc: error: %s: cannot write\n", out.string().c_str());
-    return kExitBadInput;
-  }
+  std::ofstream csv;
+  if (!open_csv(out, csv)) return kExitBadInput;
   csv << "date,machine,cores,scenario,metric,states,covariance_interval,group,trials,value,unit\n";
   for (const std::string& st : states) {
     std::vector<std::string> set = c.set;
@@ -271,13 +278,8 @@ int cmd_bench(const BenchCommand& c) {
     return kExitBadInput;
   }
   fs::path out(c.output);
-  std::error_code ec;
-  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-  std::ofstream csv(out);
-  if (!csv) {
-    std::fprintf(stderr, "navmc: error: %s: cannot write\n", out.string().c_str());
-    return kExitBadInput;
-  }
+  std::ofstream csv;
+  if (!open_csv(out, csv)) return kExitBadInput;
 
   const std::int64_t steps = base.imu_steps();
   std::printf("navmc bench  (navmc %s, %s)\n", navmc::version, date.c_str());
@@ -387,6 +389,7 @@ int cmd_bench(const BenchCommand& c) {
       row("peak_rss", "", base.filter.covariance_interval, static_cast<int>(cores), n, m.peak_rss_kb / 1024.0, "MB");
       row("memory_run_wall", "", base.filter.covariance_interval, static_cast<int>(cores), n, m.wall, "s");
     }
+    std::error_code ec;
     fs::remove(tmp, ec);
     if (runs.size() >= 2 && runs.front().status == 0 && runs.back().status == 0)
       std::printf("  growth from %ld to %ld trials: %+.1f MB\n", runs.front().trials, runs.back().trials,

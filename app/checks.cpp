@@ -64,6 +64,14 @@ std::vector<std::string> component_labels(const GroupInfo& g) {
 
 std::string nees_block_name(const std::string& block) { return block == "full" ? "nees" : "nees_" + block; }
 
+// A check with no epoch to look at fails (a window outside the run, say).
+void fail_no_epochs(CheckResult& r) {
+  r.pass = false;
+  r.measured = nan;
+  r.measured_text = "no epochs";
+  r.detail = "no epoch with data in the window";
+}
+
 // ------------------------------------------------------------ formatting
 
 std::string num(double v, int digits = 4) {
@@ -377,13 +385,7 @@ void share_check(const CheckSpec& c, const Eigen::VectorXd& time, const Eigen::V
     }
   }
   r.bound = ">= " + percent(c.min_share);
-  if (checked == 0) {
-    r.pass = false;
-    r.measured = nan;
-    r.measured_text = "no epochs";
-    r.detail = "no epoch with data in the window";
-    return;
-  }
+  if (checked == 0) return fail_no_epochs(r);
   r.measured = static_cast<double>(inside) / checked;
   r.pass = r.measured >= c.min_share;
   r.measured_text = percent(r.measured) + " of " + std::to_string(checked) + " epochs inside";
@@ -545,13 +547,7 @@ void rms_check(const CheckSpec& c, const analysis::EnsembleAccumulator& stats, C
     }
   }
   r.bound = ratio ? "within [" + num(c.ratio_lo) + ", " + num(c.ratio_hi) + "]" : "below " + num(c.limit) + unit;
-  if (checked == 0) {
-    r.pass = false;
-    r.measured = nan;
-    r.measured_text = "no epochs";
-    r.detail = "no epoch with data in the window";
-    return;
-  }
+  if (checked == 0) return fail_no_epochs(r);
   r.pass = failed == 0;
   r.measured = worst;
   std::ostringstream d;
