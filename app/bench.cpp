@@ -245,7 +245,7 @@ int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std:
 int cmd_bench(const BenchCommand& c) {
   const std::string scenario =
       c.scenario.empty() ? std::string(NAVMC_DEFAULT_SCENARIO_DIR) + "/default.yaml" : c.scenario;
-  const std::vector<int> intervals = c.intervals.empty() ? std::vector<int>{1, 10} : c.intervals;
+  const std::vector<int> intervals = c.intervals.empty() ? std::vector<int>{1, 10, 20} : c.intervals;
   const std::vector<std::string> states =
       c.states.empty() ? std::vector<std::string>{"biases", "scale_factors", "cross_couplings"} : c.states;
   const std::vector<long> rss_trials = c.rss_trials.empty() ? std::vector<long>{1000, 10000} : c.rss_trials;

@@ -14,7 +14,7 @@ namespace navmc::app {
 struct BenchCommand {
   std::string scenario;                   // "" : the installed scenarios/default.yaml
   std::string output = "results/bench.csv";
-  std::vector<int> intervals;             // filter.covariance_interval values; empty: 1 and 10
+  std::vector<int> intervals;             // filter.covariance_interval values; empty: 1, 10 and 20
   std::vector<std::string> states;        // filter.states values; empty: biases, scale_factors, cross_couplings
   int trials_per_thread = 4;              // trials of each timing run, per thread
   int repeats = 3;                        // timing runs per point; the best one is reported

@@ -37,10 +37,11 @@ struct FilterSpec {
   nav::Discretization discretization = nav::Discretization::trapezoidal;
   nav::GravityGradient gravity_gradient = nav::GravityGradient::full;
   FilterBiasModel bias_model = FilterBiasModel::random_walk;
-  // Propagate P every k IMU steps [-]. 10 by measurement (`navmc bench
-  // --accuracy`, README "Performance"): on the default scenario it changes the
-  // ensemble sigma by < 1e-5 relative and cuts the cost per epoch by 3x; 1 is exact.
-  int covariance_interval = 10;
+  // Propagate P every k IMU steps [-]. 20 by measurement (`navmc bench
+  // --accuracy`, README "The filter"): on the default and aircraft scenarios it
+  // changes the ensemble sigma and RMS by < 5e-5 relative and cuts the cost per
+  // epoch by 3.5x against k = 1, the exact path.
+  int covariance_interval = 20;
   bool use_velocity = true;             // fuse GNSS velocity as well as position
   double gate_probability = 0.0;        // chi-square innovation gate; 0 = off [-]
   sim::ImuSpec model_imu;               // filter.model.imu (defaults to imu: matched)
