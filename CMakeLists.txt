@@ -7,6 +7,7 @@ endif()
 
 option(NAVMC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(NAVMC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NAVMC_MPI "Build navmc with MPI: mpirun -np K navmc run|sweep spreads the trials over K ranks (app/mpi/)" OFF)
 option(NAVMC_NATIVE "Tune for the build machine (-march=native); off by default so results do not depend on the CPU" OFF)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
@@ -16,6 +17,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+if(NAVMC_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the deprecated C++ bindings
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Per-target options; no global flags.
 add_library(navmc_options INTERFACE)
@@ -56,6 +61,12 @@ if(NAVMC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 option(NAVMC_FUZZ "Build the libFuzzer target for the scenario loader (clang++ only; tools/fuzz.sh)" OFF)
+# MPI tests (tests/mpi/): registered whenever NAVMC_MPI is on, also with
+# NAVMC_BUILD_TESTS=OFF, so that tools/test.sh can build just navmc with MPI.
+if(NAVMC_MPI)
+  enable_testing()
+  add_subdirectory(tests/mpi)
+endif()
 if(NAVMC_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -26,3 +26,12 @@ target_link_libraries(navmc_runner PUBLIC navmc::app PRIVATE navmc_options)
 add_executable(navmc main.cpp)
 target_link_libraries(navmc PRIVATE navmc::runner CLI11::CLI11 navmc_options)
 set_target_properties(navmc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
+
+# MPI (issue 11, -DNAVMC_MPI=ON): the same navmc with app/mpi/ linked in; the
+# hooks in runner.cpp and main.cpp are compiled only with NAVMC_MPI defined.
+if(NAVMC_MPI)
+  target_sources(navmc_runner PRIVATE mpi/distributed.cpp mpi/record_codec.cpp)
+  target_link_libraries(navmc_runner PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(navmc_runner PRIVATE NAVMC_MPI=1)
+  target_compile_definitions(navmc PRIVATE NAVMC_MPI=1)
+endif()

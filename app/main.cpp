@@ -8,10 +8,15 @@
 #include "app/commands.hpp"
 #include "app/sweep.hpp"
 #include "navmc/version.hpp"
+#ifdef NAVMC_MPI  // MPI hook (issue 11), -DNAVMC_MPI=ON only
+#include "app/mpi/distributed.hpp"
+#endif
 
 using namespace navmc::app;
 
-int main(int argc, char** argv) {
+namespace {
+
+int navmc_main(int argc, char** argv) {
   CLI::App app{"navmc: Monte-Carlo sensor-error and INS/GNSS integration simulator"};
   app.set_version_flag("--version", std::string("navmc ") + navmc::version);
   app.require_subcommand(1);
@@ -130,4 +135,14 @@ int main(int argc, char** argv) {
     return cmd_sweep(sweep);
   }
   return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0 runs the command, the other ranks serve its trials
+  return navmc::app::mpi::run_process(argc, argv, navmc_main);
+#else
+  return navmc_main(argc, argv);
+#endif
 }

@@ -20,6 +20,9 @@
 #include "sim/gnss/gnss_model.hpp"
 #include "sim/imu/imu_model.hpp"
 #include "sim/random/rng.hpp"
+#ifdef NAVMC_MPI  // MPI hook (issue 11), -DNAVMC_MPI=ON only
+#include "app/mpi/distributed.hpp"
+#endif
 
 namespace navmc::app {
 namespace {
@@ -428,6 +431,9 @@ void run_trial(const Scenario& s, const sim::Truth& truth, std::int64_t trial, a
 }
 
 RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt) {
+#ifdef NAVMC_MPI  // MPI hook (issue 11): under mpirun with several ranks, rank 0 spreads the trials over them
+  if (mpi::distributed()) return mpi::run_monte_carlo_distributed(s, truth, opt);
+#endif
   RunResult out;
   const analysis::EnsembleLayout layout = make_layout(s);
   out.stats = std::make_unique<analysis::EnsembleAccumulator>(layout);

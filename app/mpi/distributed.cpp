@@ -1,0 +1,607 @@
+// See distributed.hpp for the protocol. Messages (tag: payload, int64 words
+// then length-prefixed strings):
+//   kJob      0 -> w  job id, first trial, trial count, threads, resolved scenario YAML, scenario file
+//   kRequest  w -> 0  job id, block size wanted (sent once after loading the job)
+//   kAssign   0 -> w  job id, block start (relative to the first trial), block length (0: no more)
+//   kResult   w -> 0  job id, block start, block length, the encoded records; asks for the next block
+//   kError    w -> 0  job id, message (the rank then waits for the next job or the end)
+//   kQuit     0 -> w  exit status
+// Threads: only the main thread of a worker calls MPI; on rank 0 the main
+// thread calls MPI outside a run and one coordinator thread during it, never
+// both at once (MPI_THREAD_SERIALIZED).
+#include "app/mpi/distributed.hpp"
+
+#include <mpi.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/mpi/record_codec.hpp"
+
+namespace navmc::app::mpi {
+namespace {
+
+enum Tag : int { kJob = 101, kRequest, kAssign, kResult, kError, kQuit };
+
+constexpr std::size_t kBlockBytes = std::size_t{256} << 20;   // largest block message [bytes]
+constexpr std::size_t kWindowBytes = std::size_t{256} << 20;  // rank 0's buffer of early records [bytes]
+constexpr const char* kStopped =
+    "MPI job stopped by a signal (a rank failed, or the job was interrupted or cancelled): "
+    "the trials of this run are discarded and nothing is written";
+
+struct World {
+  int rank = 0;
+  int size = 1;
+  bool dirty = false;       // a distributed run ended abnormally: workers may be mid-block
+  std::int64_t last_job = 0;
+};
+World g_world;
+
+void check(int rc, const char* what) {
+  if (rc == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(rc, text, &len);
+  throw std::runtime_error(std::string("MPI: ") + what + " failed: " + std::string(text, static_cast<std::size_t>(len)));
+}
+
+// Control messages: int64 words and strings in a byte buffer.
+class Out {
+ public:
+  Out& i64(std::int64_t v) {
+    const auto* p = reinterpret_cast<const std::byte*>(&v);
+    b_.insert(b_.end(), p, p + sizeof v);
+    return *this;
+  }
+  Out& str(const std::string& s) {
+    i64(static_cast<std::int64_t>(s.size()));
+    const auto* p = reinterpret_cast<const std::byte*>(s.data());
+    b_.insert(b_.end(), p, p + s.size());
+    return *this;
+  }
+  std::vector<std::byte>& bytes() { return b_; }
+
+ private:
+  std::vector<std::byte> b_;
+};
+
+class In {
+ public:
+  explicit In(const std::vector<std::byte>& b) : b_(b) {}
+  std::int64_t i64() {
+    need(sizeof(std::int64_t));
+    std::int64_t v = 0;
+    std::memcpy(&v, b_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return v;
+  }
+  std::string str() {
+    const std::int64_t n = i64();
+    if (n < 0) throw std::runtime_error("MPI: malformed message (negative string length)");
+    need(static_cast<std::size_t>(n));
+    std::string s(reinterpret_cast<const char*>(b_.data() + pos_), static_cast<std::size_t>(n));
+    pos_ += static_cast<std::size_t>(n);
+    return s;
+  }
+  const std::byte* here() const { return b_.data() + pos_; }
+  std::size_t left() const { return b_.size() - pos_; }
+
+ private:
+  void need(std::size_t n) const {
+    if (b_.size() - pos_ < n) throw std::runtime_error("MPI: malformed message (truncated)");
+  }
+  const std::vector<std::byte>& b_;
+  std::size_t pos_ = 0;
+};
+
+void send(std::vector<std::byte>& b, int dest, int tag) {
+  if (b.size() > static_cast<std::size_t>(INT32_MAX)) throw std::runtime_error("MPI: message beyond 2 GiB");
+  check(MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
+}
+
+// Receives the message a probe found.
+std::vector<std::byte> receive(const MPI_Status& probed) {
+  int n = 0;
+  check(MPI_Get_count(&probed, MPI_BYTE, &n), "MPI_Get_count");
+  std::vector<std::byte> b(static_cast<std::size_t>(n));
+  check(MPI_Recv(b.data(), n, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Recv");
+  return b;
+}
+
+// Polls for a message (Open MPI's blocking receive spins a core; a waiting rank
+// should not take one from the OpenMP threads). False when `stop` is set first.
+bool wait_message(int source, MPI_Status& st, const std::atomic<bool>* stop) {
+  int pause_us = 20;
+  for (;;) {
+    int flag = 0;
+    check(MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+    if (flag) return true;
+    if (stop && stop->load()) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(pause_us));
+    pause_us = std::min(2 * pause_us, 2000);
+  }
+}
+
+// Trials per block: 4 per thread (as the single-process runner), at most kBlockBytes.
+std::int64_t block_for(int threads, std::size_t rec_bytes) {
+  const auto by_bytes = static_cast<std::int64_t>(kBlockBytes / std::max<std::size_t>(rec_bytes, 1));
+  return std::max<std::int64_t>(1, std::min<std::int64_t>(4 * std::max(threads, 1), by_bytes));
+}
+
+// The truth a worker needs: regenerated from the scenario (deterministic), kept
+// while consecutive jobs share trajectory, IMU rate and duration.
+std::string truth_key(const Scenario& s) {
+  std::string k;
+  for (const auto& [key, v] : s.resolved_tree->entries)
+    if (key == "trajectory") k = to_yaml(*v);
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "|%.17g|%.17g", s.imu.rate_hz, s.duration);
+  return k + buf;
+}
+
+struct WorkerStopped {};
+
+// Runs the trials rank 0 assigns for one job until it says there are no more.
+void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>& truth, std::string& truth_of,
+               std::int64_t& job) {
+  In in(job_msg);
+  job = in.i64();
+  const std::int64_t first = in.i64();
+  (void)in.i64();  // count: rank 0 keeps to it
+  const int threads_asked = static_cast<int>(in.i64());
+  const std::string yaml = in.str(), source = in.str();
+  const std::atomic<bool>* stop = &stop_flag();
+
+  const Scenario s = scenario_from_tree(parse_yaml_text(yaml, source), source);
+  if (s.resolved_yaml != yaml)
+    throw std::runtime_error("the scenario of rank 0 resolves differently here (another navmc version, or different "
+                             "preset files at " + source + "?)");
+  const std::string key = truth_key(s);
+  if (!truth || key != truth_of) {
+    truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+    truth_of = key;
+  }
+  const analysis::EnsembleLayout layout = make_layout(s);
+  const std::size_t rb = record_bytes(layout);
+  const int threads = threads_asked > 0 ? threads_asked : omp_get_max_threads();
+  const std::int64_t block = block_for(threads, rb);
+  {
+    Out req;
+    req.i64(job).i64(block);
+    send(req.bytes(), 0, kRequest);
+  }
+  std::vector<analysis::TrialRecord> recs(static_cast<std::size_t>(block));
+  for (auto& r : recs) r.resize(layout);
+  std::vector<std::string> failures(recs.size());
+  std::vector<std::byte> result;
+  for (;;) {
+    MPI_Status st;
+    if (!wait_message(0, st, stop)) throw WorkerStopped{};
+    const std::vector<std::byte> msg = receive(st);
+    if (st.MPI_TAG != kAssign) throw std::runtime_error("MPI: unexpected message " + std::to_string(st.MPI_TAG));
+    In a(msg);
+    if (a.i64() != job) throw std::runtime_error("MPI: block of another job");
+    const std::int64_t b0 = a.i64(), n = a.i64();
+    if (n == 0) return;
+    if (n < 0 || n > block) throw std::runtime_error("MPI: bad block length " + std::to_string(n));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i) {
+      // No exception may escape the parallel region: a failure is recorded per slot.
+      try {
+        failures[static_cast<std::size_t>(i)].clear();
+        run_trial(s, *truth, first + b0 + i, recs[static_cast<std::size_t>(i)], stop);
+      } catch (const std::exception& e) {
+        failures[static_cast<std::size_t>(i)] = e.what();
+      }
+    }
+    if (stop->load()) throw WorkerStopped{};
+    for (std::int64_t i = 0; i < n; ++i)
+      if (!failures[static_cast<std::size_t>(i)].empty())
+        throw std::runtime_error("trial " + std::to_string(first + b0 + i) + ": " +
+                                 failures[static_cast<std::size_t>(i)]);
+    Out head;
+    head.i64(job).i64(b0).i64(n);
+    result = std::move(head.bytes());
+    const std::size_t at = result.size();
+    result.resize(at + static_cast<std::size_t>(n) * rb);
+    for (std::int64_t i = 0; i < n; ++i)
+      encode_record(recs[static_cast<std::size_t>(i)], layout, result.data() + at + static_cast<std::size_t>(i) * rb);
+    send(result, 0, kResult);
+  }
+}
+
+// A worker rank: jobs until kQuit.
+int serve() {
+  std::optional<sim::Truth> truth;
+  std::string truth_of;
+  for (;;) {
+    MPI_Status st;
+    if (!wait_message(0, st, &stop_flag())) return kExitInterrupted;
+    const std::vector<std::byte> msg = receive(st);
+    if (st.MPI_TAG == kQuit) {
+      In q(msg);
+      return static_cast<int>(q.i64());
+    }
+    if (st.MPI_TAG != kJob) continue;  // cannot happen: rank 0 aborts the job after a failed run
+    std::int64_t job = -1;
+    try {
+      serve_job(msg, truth, truth_of, job);
+    } catch (const WorkerStopped&) {
+      return kExitInterrupted;
+    } catch (const std::exception& e) {
+      Out err;
+      err.i64(job).str(e.what());
+      try {
+        send(err.bytes(), 0, kError);
+      } catch (const std::exception&) {
+        return kExitRuntime;  // rank 0 is gone; Open MPI ends the job
+      }
+    }
+  }
+}
+
+// The progress line of runner.cpp (same format), for a run spread over ranks.
+class Progress {
+ public:
+  Progress(std::int64_t total, bool quiet, std::string label)
+      : total_(total), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), label_(std::move(label)),
+        start_(std::chrono::steady_clock::now()) {}
+  void update(std::int64_t done) {
+    if (quiet_ || total_ <= 0) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int fill = static_cast<int>(width * done / total_);
+      std::fprintf(stderr, "\r[%.*s%*s] %lld/%lld %s  %.1f/s  ETA %.0f s ", fill, "##############################",
+                   width - fill, "", static_cast<long long>(done), static_cast<long long>(total_), label_.c_str(),
+                   rate, eta);
+      if (done == total_) std::fputc('\n', stderr);
+    } else {
+      const int decile = static_cast<int>(10 * done / total_);
+      if (decile > last_decile_) {
+        last_decile_ = decile;
+        std::fprintf(stderr, "%3d%%  %lld/%lld %s  %.1f/s  ETA %.0f s\n", decile * 10, static_cast<long long>(done),
+                     static_cast<long long>(total_), label_.c_str(), rate, eta);
+      }
+    }
+  }
+  void abort_line() {
+    if (!quiet_ && tty_) std::fputc('\n', stderr);
+  }
+
+ private:
+  std::int64_t total_;
+  bool quiet_, tty_;
+  std::string label_;
+  std::chrono::steady_clock::time_point start_;
+  int last_decile_ = 0;
+};
+
+// A finished trial waiting for its turn (relative trial index -> record).
+struct Slot {
+  std::unique_ptr<analysis::TrialRecord> rec;
+  std::string failure;  // an exception of a trial run on rank 0
+};
+
+// State shared by rank 0's main thread (computes, accumulates) and its
+// coordinator thread (all MPI during the run).
+struct Shared {
+  explicit Shared(const analysis::EnsembleLayout& l) : layout(l) {}
+  const analysis::EnsembleLayout& layout;
+  std::mutex m;
+  std::condition_variable cv;
+  std::int64_t count = 0;          // trials of the run
+  std::int64_t window = 0;         // blocks start before next_expected + window
+  std::int64_t next_b0 = 0;        // first trial not yet handed out
+  std::int64_t next_expected = 0;  // next trial to add to the statistics
+  std::map<std::int64_t, Slot> pending;
+  std::vector<std::unique_ptr<analysis::TrialRecord>> pool;  // reusable records
+  std::string error;               // first failure (ends the run)
+  std::atomic<bool> abort{false};  // main thread gives up: coordinator returns
+
+  std::unique_ptr<analysis::TrialRecord> take() {  // under m
+    if (pool.empty()) return std::make_unique<analysis::TrialRecord>(layout);
+    auto r = std::move(pool.back());
+    pool.pop_back();
+    return r;
+  }
+  // Next block [b0, b0 + n) for a requester wanting `want` trials; n = 0: none
+  // left; false: not yet (beyond the window). Under m.
+  bool next_block(std::int64_t want, std::int64_t& b0, std::int64_t& n) {
+    if (next_b0 >= count) {
+      b0 = count;
+      n = 0;
+      return true;
+    }
+    n = std::min(want, count - next_b0);
+    if (next_b0 + n > next_expected + window) return false;
+    b0 = next_b0;
+    next_b0 += n;
+    return true;
+  }
+};
+
+// Rank 0's coordinator: answers requests, receives results, until every worker
+// has been told that no block is left (or the run is abandoned).
+void coordinate(Shared& sh, std::int64_t job, std::size_t rb, const std::atomic<bool>* stop) {
+  const int size = g_world.size;
+  std::vector<std::int64_t> want(static_cast<std::size_t>(size), 0);
+  std::vector<char> parked(static_cast<std::size_t>(size), 0);
+  int finished_workers = 0;
+  auto try_assign = [&](int w) {
+    std::int64_t b0 = 0, n = 0;
+    {
+      std::lock_guard<std::mutex> lk(sh.m);
+      if (!sh.next_block(want[static_cast<std::size_t>(w)], b0, n)) {
+        parked[static_cast<std::size_t>(w)] = 1;
+        return;
+      }
+    }
+    parked[static_cast<std::size_t>(w)] = 0;
+    Out a;
+    a.i64(job).i64(b0).i64(n);
+    send(a.bytes(), w, kAssign);
+    if (n == 0) ++finished_workers;
+  };
+  try {
+    int pause_us = 20;
+    while (finished_workers < size - 1) {
+      if (sh.abort.load() || (stop && stop->load())) return;
+      int flag = 0;
+      MPI_Status st;
+      check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+      if (!flag) {
+        for (int w = 1; w < size; ++w)
+          if (parked[static_cast<std::size_t>(w)]) try_assign(w);
+        std::this_thread::sleep_for(std::chrono::microseconds(pause_us));
+        pause_us = std::min(2 * pause_us, 1000);
+        continue;
+      }
+      pause_us = 20;
+      const int w = st.MPI_SOURCE;
+      const std::vector<std::byte> msg = receive(st);
+      In in(msg);
+      const std::int64_t msg_job = in.i64();
+      if (st.MPI_TAG == kError) {
+        const std::string text = in.str();
+        std::lock_guard<std::mutex> lk(sh.m);
+        sh.error = text + " (MPI rank " + std::to_string(w) + ")";
+        sh.cv.notify_all();
+        return;
+      }
+      if (msg_job != job) throw std::runtime_error("MPI: message of another job from rank " + std::to_string(w));
+      if (st.MPI_TAG == kRequest) {
+        // A window of at least two blocks per rank keeps every rank busy.
+        const std::int64_t asked = in.i64();
+        want[static_cast<std::size_t>(w)] = std::max<std::int64_t>(1, std::min(asked, sh.window / (2 * size)));
+        try_assign(w);
+      } else if (st.MPI_TAG == kResult) {
+        const std::int64_t b0 = in.i64(), n = in.i64();
+        if (n < 1 || in.left() != static_cast<std::size_t>(n) * rb)
+          throw std::runtime_error("MPI: malformed result from rank " + std::to_string(w));
+        for (std::int64_t i = 0; i < n; ++i) {
+          std::unique_ptr<analysis::TrialRecord> rec;
+          {
+            std::lock_guard<std::mutex> lk(sh.m);
+            rec = sh.take();
+          }
+          decode_record(in.here() + static_cast<std::size_t>(i) * rb, sh.layout, *rec);
+          std::lock_guard<std::mutex> lk(sh.m);
+          sh.pending[b0 + i] = Slot{std::move(rec), {}};
+        }
+        sh.cv.notify_all();
+        try_assign(w);
+      } else {
+        throw std::runtime_error("MPI: unexpected message " + std::to_string(st.MPI_TAG) + " from rank " +
+                                 std::to_string(w));
+      }
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lk(sh.m);
+    if (sh.error.empty()) sh.error = e.what();
+    sh.cv.notify_all();
+  }
+}
+
+}  // namespace
+
+bool distributed() { return g_world.size > 1 && g_world.rank == 0; }
+
+RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth, const RunOptions& opt) {
+  RunResult out;
+  const analysis::EnsembleLayout layout = make_layout(s);
+  out.stats = std::make_unique<analysis::EnsembleAccumulator>(layout);
+  const std::int64_t first = opt.first_trial;
+  const std::int64_t count = opt.trial_count >= 0 ? opt.trial_count : s.trials;
+  out.trials_requested = count;
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  const std::size_t rb = record_bytes(layout);
+  const std::int64_t block = block_for(threads, rb);
+  const std::int64_t job = ++g_world.last_job;
+  g_world.dirty = true;  // until this run ends cleanly
+
+  Out jm;
+  jm.i64(job).i64(first).i64(count).i64(opt.threads).str(s.resolved_yaml).str(s.source_file);
+  for (int w = 1; w < g_world.size; ++w) send(jm.bytes(), w, kJob);
+
+  Shared sh(layout);
+  sh.count = count;
+  // Memory bound of the reorder buffer: kWindowBytes, but room for 4 blocks per rank.
+  sh.window = std::max<std::int64_t>(static_cast<std::int64_t>(kWindowBytes / std::max<std::size_t>(rb, 1)),
+                                     4 * block * g_world.size);
+  std::thread coordinator(coordinate, std::ref(sh), job, rb, opt.stop);
+  // Joins the coordinator on every way out; abandoning it only when the run fails
+  // (on success it ends by itself once every worker has been told "no more").
+  struct Joiner {
+    Shared& sh;
+    std::thread& t;
+    Joiner(Shared& s_, std::thread& t_) : sh(s_), t(t_) {}
+    Joiner(const Joiner&) = delete;
+    Joiner& operator=(const Joiner&) = delete;
+    ~Joiner() { join(true); }
+    void join(bool abandon) {
+      if (!t.joinable()) return;
+      if (abandon) sh.abort.store(true);
+      t.join();
+    }
+  } joiner(sh, coordinator);
+
+  Progress progress(count, opt.quiet, opt.progress_label + " on " + std::to_string(g_world.size) + " ranks");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<analysis::TrialRecord>> mine(static_cast<std::size_t>(block));
+  std::vector<std::string> failures(mine.size());
+  bool stopped = false;
+  std::string error;
+  {
+    std::unique_lock<std::mutex> lk(sh.m);
+    while (sh.next_expected < count) {
+      // 1. Add every record whose turn has come, in trial order.
+      if (auto it = sh.pending.begin(); it != sh.pending.end() && it->first == sh.next_expected) {
+        Slot slot = std::move(it->second);
+        sh.pending.erase(it);
+        const std::int64_t i = sh.next_expected;
+        lk.unlock();
+        const analysis::TrialRecord& r = *slot.rec;
+        if (!slot.failure.empty()) {
+          error = "trial " + std::to_string(first + i) + ": " + slot.failure;
+          lk.lock();
+          break;
+        }
+        if (r.status == analysis::TrialStatus::diverged && r.diverged_epoch == -2) {
+          stopped = true;  // a trial of rank 0 saw the stop flag
+          lk.lock();
+          break;
+        }
+        if (r.status == analysis::TrialStatus::diverged && !opt.quiet)
+          std::fprintf(stderr, "\nwarning: trial %lld diverged at statistics epoch %d (t = %.1f s); excluded\n",
+                       static_cast<long long>(first + i), r.diverged_epoch,
+                       r.diverged_epoch >= 0 ? layout.time[static_cast<std::size_t>(r.diverged_epoch)] : 0.0);
+        out.stats->add(r);
+        if (opt.on_trial) opt.on_trial(r);
+        ++out.trials_done;
+        progress.update(out.trials_done);
+        lk.lock();
+        sh.pool.push_back(std::move(slot.rec));
+        ++sh.next_expected;
+        continue;
+      }
+      if (!sh.error.empty()) {
+        error = sh.error;
+        break;
+      }
+      if (opt.stop && opt.stop->load()) {
+        stopped = true;
+        break;
+      }
+      // 2. Otherwise run a block here, or wait for the other ranks.
+      std::int64_t b0 = 0, n = 0;
+      if (sh.next_block(block, b0, n) && n > 0) {
+        for (std::int64_t i = 0; i < n; ++i) mine[static_cast<std::size_t>(i)] = sh.take();
+        lk.unlock();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+        for (std::int64_t i = 0; i < n; ++i) {
+          // No exception may escape the parallel region: a failure is recorded per slot.
+          try {
+            failures[static_cast<std::size_t>(i)].clear();
+            run_trial(s, truth, first + b0 + i, *mine[static_cast<std::size_t>(i)], opt.stop);
+          } catch (const std::exception& e) {
+            failures[static_cast<std::size_t>(i)] = e.what();
+          }
+        }
+        lk.lock();
+        for (std::int64_t i = 0; i < n; ++i)
+          sh.pending[b0 + i] =
+              Slot{std::move(mine[static_cast<std::size_t>(i)]), std::move(failures[static_cast<std::size_t>(i)])};
+        continue;
+      }
+      sh.cv.wait_for(lk, std::chrono::milliseconds(20));
+    }
+  }
+  if (!stopped && error.empty() && opt.stop && opt.stop->load()) stopped = true;
+  joiner.join(stopped || !error.empty());
+  if (stopped || !error.empty()) {
+    progress.abort_line();
+    throw std::runtime_error(stopped ? std::string(kStopped) : error);
+  }
+  if (!sh.error.empty()) throw std::runtime_error(sh.error);
+  g_world.dirty = false;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.complete = out.trials_done == count;
+  out.summary = analysis::summarize(*out.stats);
+  out.summary.run_time = out.seconds;
+  out.summary.trials_per_second = out.seconds > 0 ? static_cast<double>(out.trials_done) / out.seconds : 0.0;
+  return out;
+}
+
+int run_process(int argc, char** argv, int (*command_main)(int, char**)) {
+  int provided = 0;
+  if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
+    std::fprintf(stderr, "navmc: error: MPI: MPI_Init_thread failed\n");
+    return kExitRuntime;
+  }
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
+  if (g_world.size > 1 && provided < MPI_THREAD_SERIALIZED) {
+    if (g_world.rank == 0)
+      std::fprintf(stderr, "navmc: error: MPI: the library does not provide MPI_THREAD_SERIALIZED\n");
+    MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
+    return kExitRuntime;
+  }
+  int status = kExitOk;
+  if (g_world.rank == 0) {
+    status = command_main(argc, argv);
+    if (g_world.size > 1) {
+      if (stop_flag().load()) return status;  // Open MPI is tearing the job down: leave at once
+      std::fflush(stdout);
+      std::fflush(stderr);
+      if (g_world.dirty) {  // workers may be mid-block or blocked sending: end them
+        MPI_Abort(MPI_COMM_WORLD, status);
+        return status;
+      }
+      for (int w = 1; w < g_world.size; ++w) {
+        Out q;
+        q.i64(status);
+        try {
+          send(q.bytes(), w, kQuit);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "navmc: error: %s\n", e.what());
+          MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
+          return kExitRuntime;
+        }
+      }
+    }
+  } else {
+    install_signal_handlers();
+    try {
+      status = serve();
+    } catch (const std::exception& e) {  // MPI failed: rank 0 (or Open MPI) ends the job
+      std::fprintf(stderr, "navmc: error: rank %d: %s\n", g_world.rank, e.what());
+      return kExitRuntime;
+    }
+    if (stop_flag().load()) return status;
+  }
+  MPI_Finalize();
+  return status;
+}
+
+}  // namespace navmc::app::mpi
