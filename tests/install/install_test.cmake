@@ -67,7 +67,10 @@ message(STATUS "install_package: ${inc_line}")
 if(NOT inc_line MATCHES "${prefix}/include/navmc")
   message(FATAL_ERROR "install_package: navmc::analysis does not use the installed headers: ${inc_line}")
 endif()
-if(inc_line MATCHES "${NAVMC_SOURCE_DIR}")
+# The prefix lies inside the source tree when the build directory does (build/):
+# look for the source tree in what remains once the prefix is taken out.
+string(REPLACE "${prefix}" "<prefix>" inc_outside_prefix "${inc_line}")
+if(inc_outside_prefix MATCHES "${NAVMC_SOURCE_DIR}")
   message(FATAL_ERROR "install_package: navmc::analysis points into the source tree: ${inc_line}")
 endif()
 
