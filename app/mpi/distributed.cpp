@@ -12,8 +12,11 @@
 #include "app/mpi/distributed.hpp"
 
 #include <mpi.h>
+#include <dirent.h>
 #include <omp.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <atomic>
@@ -154,6 +157,47 @@ std::string truth_key(const Scenario& s) {
   char buf[80];
   std::snprintf(buf, sizeof buf, "|%.17g|%.17g", s.imu.rate_hz, s.duration);
   return k + buf;
+}
+
+// Rank 0's temporary files, removed by the signal handler itself. When Open MPI
+// stops a job (a dead rank, Ctrl-C on mpirun, scancel) rank 0 gets SIGTERM and
+// may be gone a moment later (SIGKILL after a second; sooner when mpirun exits
+// and the rank loses its daemon), too soon to rely on unwinding. The files are
+// found as this process's open files named "*.tmp.<pid>", the one naming of
+// every temporary navmc writes (h5::AtomicFile, the sweep's partial copies).
+constexpr int kMaxTemps = 8;
+char g_temps[kMaxTemps][4096];
+volatile std::sig_atomic_t g_temp_count = 0;
+
+extern "C" void on_stop_signal(int) {
+  stop_flag().store(true);  // lock-free atomic: safe in a handler
+  for (int i = 0; i < g_temp_count; ++i) ::unlink(g_temps[i]);  // async-signal-safe
+}
+
+void arm_temp_removal() {
+  g_temp_count = 0;
+  const std::string suffix = ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+  int n = 0;
+  if (DIR* d = ::opendir("/proc/self/fd")) {
+    while (const dirent* e = ::readdir(d)) {
+      char target[4096];
+      const std::string link = std::string("/proc/self/fd/") + e->d_name;
+      const ssize_t len = ::readlink(link.c_str(), target, sizeof target - 1);
+      if (len <= 0) continue;
+      const std::string path(target, static_cast<std::size_t>(len));
+      if (path.size() <= suffix.size() || path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0)
+        continue;
+      bool seen = false;
+      for (int i = 0; i < n; ++i) seen = seen || path == g_temps[i];
+      if (seen || n == kMaxTemps) continue;
+      std::snprintf(g_temps[n], sizeof g_temps[n], "%s", path.c_str());
+      ++n;
+    }
+    ::closedir(d);
+  }
+  g_temp_count = n;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
 }
 
 struct WorkerStopped {};
@@ -438,6 +482,7 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
   const std::int64_t block = block_for(threads, rb);
   const std::int64_t job = ++g_world.last_job;
   g_world.dirty = true;  // until this run ends cleanly
+  arm_temp_removal();
 
   Out jm;
   jm.i64(job).i64(first).i64(count).i64(opt.threads).str(s.resolved_yaml).str(s.source_file);

@@ -21,8 +21,9 @@
 // A rank that fails a trial or cannot load the scenario sends the error to rank
 // 0, which ends the run with that one line (exit 3, no output file) and aborts
 // the job. A rank that dies makes Open MPI tear the job down: rank 0 receives
-// SIGTERM (SIGKILL follows about a second later), discards the run at once,
-// removes its temporary file, prints one line and exits. Because a dead rank
+// SIGTERM (SIGKILL follows about a second later); its signal handler removes
+// the temporary files at once, and rank 0 discards the run, prints one line
+// and exits. Because a dead rank
 // and an interrupt (Ctrl-C on mpirun, scancel) reach rank 0 the same way, an
 // interrupted MPI run writes nothing (a sweep keeps its finished points in
 // OUT.h5.partial for --resume).

@@ -4,6 +4,7 @@
 #   MODE   run    -np 2 and -np 3 give a file identical to the single-process run
 #          sweep  the same for a sweep (every point, the table and the CSV)
 #          kill   killing rank 1 mid-run: non-zero exit, one error line, no output, no temporary file
+#          interrupt  SIGINT to mpirun mid-run: non-zero exit, no output, no temporary file
 #          bad    bad input under mpirun: exit 2 and one error line (not one per rank)
 #   REFERENCE_NAVMC: the single-process binary (default: NAVMC itself, run without mpirun)
 # "Identical" is compare_h5.py: every dataset and attribute bit for bit, except
@@ -48,7 +49,9 @@ sweep)
     [ ! -e "$WORK/np$np.h5.partial" ] || fail "-np $np left the partial file"
   done
   ;;
-kill)
+kill | interrupt)
+  # kill: SIGKILL to rank 1 (Open MPI then stops the job: SIGTERM, SIGKILL);
+  # interrupt: SIGINT to mpirun (Ctrl-C), which stops the job the same way.
   mkdir "$WORK/out"
   OUT="$WORK/out/long.h5"
   timeout 120 $MPIRUN -np 2 "$NAVMC" run "$HERE/long.yaml" -o "$OUT" --threads 1 >"$WORK/stdout" 2>"$WORK/stderr" &
@@ -62,26 +65,39 @@ kill)
     [ $i -lt 600 ] || { kill "$JOB" 2>/dev/null; fail "no trials written after 60 s"; }
     sleep 0.1
   done
-  # Rank 1 of this job: its environment names the rank, its command line our directory.
-  victim=""
-  for d in /proc/[0-9]*; do
-    grep -qa "$WORK" "$d/cmdline" 2>/dev/null || continue
-    tr '\0' '\n' <"$d/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1' || continue
-    victim="${d#/proc/}"
-  done
+  # The ranks of this job: their environment names the rank, their command line our directory.
+  rank_pid() {
+    for d in /proc/[0-9]*; do
+      grep -qa "$WORK" "$d/cmdline" 2>/dev/null || continue
+      tr '\0' '\n' <"$d/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$1" || continue
+      echo "${d#/proc/}"
+    done
+  }
+  victim="$(rank_pid 1)"
   [ -n "$victim" ] || { kill "$JOB" 2>/dev/null; fail "rank 1 not found"; }
-  kill -KILL "$victim"
+  if [ "$MODE" = kill ]; then
+    kill -KILL "$victim"
+  else
+    mpirun_pid="$(ps -o pid= --ppid "$JOB" | tr -d ' ')"  # timeout's child
+    [ -n "$mpirun_pid" ] || fail "mpirun not found"
+    kill -INT "$mpirun_pid"
+  fi
   rc=0
   wait "$JOB" || rc=$?
   cat "$WORK/stderr" >&2
-  [ "$rc" -ne 124 ] || fail "the job hung after rank 1 was killed"
-  [ "$rc" -ne 0 ] || fail "exit status 0 after rank 1 was killed"
+  [ "$rc" -ne 124 ] || fail "the job hung after the $MODE"
+  [ "$rc" -ne 0 ] || fail "exit status 0 after the $MODE"
+  sleep 1  # rank 0 may outlive mpirun for a moment
+  [ -z "$(rank_pid 0)" ] || fail "rank 0 still running"
   [ ! -e "$OUT" ] || fail "an output file was written"
   left="$(ls -A "$WORK/out")"
   [ -z "$left" ] || fail "left behind: $left"
-  [ "$(grep -c '^navmc: error: ' "$WORK/stderr")" -eq 1 ] || fail "expected one navmc error line"
-  grep -q '^navmc: error: MPI job stopped' "$WORK/stderr" || fail "rank 0 did not report the stop"
-  echo "killed rank 1 (pid $victim): exit $rc, no output, no temporary file"
+  if [ "$MODE" = kill ]; then
+    # mpirun still relays rank 0's output here (after a Ctrl-C it may already be gone).
+    [ "$(grep -c '^navmc: error: ' "$WORK/stderr")" -eq 1 ] || fail "expected one navmc error line"
+    grep -q '^navmc: error: MPI job stopped' "$WORK/stderr" || fail "rank 0 did not report the stop"
+  fi
+  echo "$MODE (rank 1 pid $victim): exit $rc, no output, no temporary file"
   ;;
 bad)
   rc=0
