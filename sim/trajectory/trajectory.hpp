@@ -93,8 +93,12 @@ struct Rotation {
   std::optional<double> duration = std::nullopt;  // [s]
 };
 struct Repeat {
-  std::int64_t count = 1;           // >= 1
-  std::vector<Segment> segments{};  // flown in order, count times
+  std::int64_t count = 1;  // >= 1
+  // No default member initializer: `{}` here makes clang (C++20, constexpr
+  // std::vector) instantiate vector<Segment>'s destructor while Segment is
+  // still incomplete, a hard error; the implicit default constructor
+  // value-initializes it the same way once Segment is complete.
+  std::vector<Segment> segments;  // flown in order, count times
 };
 }  // namespace seg
 
