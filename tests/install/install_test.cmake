@@ -64,10 +64,16 @@ run("configure consumer" ${CMAKE_COMMAND} -S ${NAVMC_SOURCE_DIR}/tests/install/c
     ${eigen} ${flags})
 string(REGEX MATCH "navmc::analysis include directories: [^\n]*" inc_line "${step_output}")
 message(STATUS "install_package: ${inc_line}")
-if(NOT inc_line MATCHES "${prefix}/include/navmc")
+string(FIND "${inc_line}" "${prefix}/include/navmc" uses_prefix)
+if(uses_prefix EQUAL -1)
   message(FATAL_ERROR "install_package: navmc::analysis does not use the installed headers: ${inc_line}")
 endif()
-if(inc_line MATCHES "${NAVMC_SOURCE_DIR}")
+# The prefix itself may lie inside the source tree (build/ in a clone, as in
+# CI): take it out before looking for the source tree. Plain string search,
+# not a regex: a path may hold regex characters.
+string(REPLACE "${prefix}" "<prefix>" inc_outside "${inc_line}")
+string(FIND "${inc_outside}" "${NAVMC_SOURCE_DIR}" in_source)
+if(NOT in_source EQUAL -1)
   message(FATAL_ERROR "install_package: navmc::analysis points into the source tree: ${inc_line}")
 endif()
 
