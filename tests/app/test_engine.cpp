@@ -135,7 +135,11 @@ TEST(Engine, ThreadCountDoesNotChangeABit) {
   for (int threads : {1, 2}) {
     app::RunCommand c;
     c.scenario = data("matched_car.yaml");
-    c.output = (dir / ("t" + std::to_string(threads) + ".h5")).string();
+    // Not `"t" + std::to_string(threads)`: GCC 12's -Wrestrict gives a false
+    // positive for operator+(const char*, std::string&&) with a one-character
+    // literal (a memcpy "overlap" of 2^63 bytes inside std::string::insert;
+    // GCC PR 105329/105651, fixed in later GCC). Appending says the same.
+    c.output = (dir / "t").string() + std::to_string(threads) + ".h5";
     c.threads = threads;
     c.trials = 13;  // not a multiple of the block size
     c.quiet = true;
@@ -151,10 +155,15 @@ TEST(Engine, ThreadCountDoesNotChangeABit) {
   for (std::size_t i = 0; i < files[0].size(); ++i) {
     EXPECT_EQ(files[0][i].first, files[1][i].first);
     EXPECT_EQ(files[0][i].second.shape, files[1][i].second.shape) << files[0][i].first;
-    // bitwise: NaN == NaN by bits
-    EXPECT_EQ(0, std::memcmp(files[0][i].second.data.data(), files[1][i].second.data.data(),
-                             files[0][i].second.data.size() * sizeof(double)))
-        << files[0][i].first;
+    // bitwise: NaN == NaN by bits. An empty dataset has data() == nullptr, and
+    // memcmp(nullptr, nullptr, 0) is undefined behaviour (UBSan: nonnull
+    // argument), so empty ones are compared by size alone (the shapes above).
+    const auto& a = files[0][i].second.data;
+    const auto& b = files[1][i].second.data;
+    ASSERT_EQ(a.size(), b.size()) << files[0][i].first;
+    if (!a.empty()) {
+      EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double))) << files[0][i].first;
+    }
   }
   fs::remove_all(dir);
 }
