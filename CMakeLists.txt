@@ -27,6 +27,12 @@ endif()
 if(NAVMC_SANITIZE)
   target_compile_options(navmc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(navmc_options INTERFACE -fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's manual: sanitizers raise the rate of false -Wmaybe-uninitialized
+    # warnings (here: inside std::regex's std::function moves). The Release
+    # build keeps the warning, so real cases are still reported there.
+    target_compile_options(navmc_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/navmc/version.hpp @ONLY)

@@ -13,7 +13,15 @@ set -eu
 cd "$(dirname "$0")/.."
 SECONDS_TO_RUN="${1:-${FUZZ_SECONDS:-60}}"
 BUILD_DIR="${NAVMC_FUZZ_BUILD_DIR:-build-fuzz}"
-NAVMC_SETUP_EXTRA="${NAVMC_SETUP_EXTRA:-} clang libclang-rt-14-dev libomp-dev" ./tools/setup.sh
+# clang: the compiler (clang-14); libclang-rt-14-dev: libFuzzer and the clang
+# ASan/UBSan runtimes (only a Recommends of clang, so not installed with
+# --no-install-recommends); libomp-dev: omp.h and libomp for clang -fopenmp
+# (find_package(OpenMP) fails without it); llvm-14: llvm-symbolizer, so a
+# finding's stack trace names functions and lines.
+NAVMC_SETUP_EXTRA="${NAVMC_SETUP_EXTRA:-} clang libclang-rt-14-dev libomp-dev llvm-14" ./tools/setup.sh
+if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ] && [ -x /usr/lib/llvm-14/bin/llvm-symbolizer ]; then
+  export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
+fi
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DNAVMC_FUZZ=ON -DNAVMC_SANITIZE=ON -DNAVMC_BUILD_TESTS=OFF >/dev/null

@@ -7,8 +7,14 @@
 set -eu
 cd "$(dirname "$0")/.."
 BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
-# Tests that take minutes under ASan and whose code the other tests already
-# cover: see the reliability report (tools/sanitize.sh timing) before adding any.
+# Nothing is excluded by default. Measured (2026-12-13, 2 cores shared with
+# other builds): the whole suite takes 351 s under ASan with -j2; the slowest
+# are Engine.OpenLoopDegradesWithAConsumerImuOverAnHour (109 s),
+# Engine.OpenAndClosedLoopAgreeForANavigationGradeImu (98 s),
+# SweepPhysics.OutageErrorFallsWithImuGradeByMoreThanTenTimes (79 s) and
+# check_gate (52 s); they run the whole Monte-Carlo engine for long scenarios,
+# so they stay in. SANITIZE_EXCLUDE (a ctest -E regex) is for a slower machine.
+# No LSan suppressions: no leak was reported, libgomp's included.
 EXCLUDE="${SANITIZE_EXCLUDE:-}"
 ./tools/setup.sh
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAVMC_SANITIZE=ON >/dev/null
