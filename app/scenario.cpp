@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -312,6 +313,16 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
     s.has_checks = true;
   }
   return s;
+}
+
+std::string truth_key(const Scenario& s) {
+  std::string k;
+  for (const auto& [key, v] : s.resolved_tree->entries)
+    if (key == "trajectory") k = to_yaml(*v);
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "|%.17g|%.17g", s.imu.rate_hz, s.duration);
+  k += buf;  // (not `k + buf`: GCC 12 warns falsely, -Wrestrict, on that form)
+  return k;
 }
 
 std::string describe(const Scenario& s) {

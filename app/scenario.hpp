@@ -88,6 +88,10 @@ Scenario scenario_from_tree(const TreePtr& merged, const std::string& source_fil
 /// The merged tree of a file (includes + --set), before presets are expanded.
 TreePtr load_scenario_tree(const std::string& path, const std::vector<std::string>& set_overrides = {});
 
+/// What the truth of a scenario depends on (trajectory, IMU rate, duration) as
+/// text: scenarios with equal keys share one generated truth (sweeps, MPI ranks).
+std::string truth_key(const Scenario& s);
+
 /// Human-readable resolved scenario for `navmc check` (units shown): the
 /// resolved YAML as written, then describe_effective().
 std::string describe(const Scenario& s);

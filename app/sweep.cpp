@@ -136,15 +136,6 @@ Scenario point_scenario(const Plan& P, std::size_t p) {
   }
 }
 
-// Points with the same trajectory, IMU rate and duration share their truth.
-std::string truth_key(const Scenario& s) {
-  std::string k;
-  for (const auto& [key, v] : s.resolved_tree->entries)
-    if (key == "trajectory") k = to_yaml(*v);
-  char buf[80];
-  std::snprintf(buf, sizeof buf, "|%.17g|%.17g", s.imu.rate_hz, s.duration);
-  return k + buf;
-}
 
 void write_header(h5::Group& root, const Plan& P) {
   root.set_attr("navmc_version", std::string(navmc::version));

@@ -149,16 +149,8 @@ std::int64_t block_for(int threads, std::size_t rec_bytes) {
   return std::max<std::int64_t>(1, std::min<std::int64_t>(4 * std::max(threads, 1), by_bytes));
 }
 
-// The truth a worker needs: regenerated from the scenario (deterministic), kept
-// while consecutive jobs share trajectory, IMU rate and duration.
-std::string truth_key(const Scenario& s) {
-  std::string k;
-  for (const auto& [key, v] : s.resolved_tree->entries)
-    if (key == "trajectory") k = to_yaml(*v);
-  char buf[80];
-  std::snprintf(buf, sizeof buf, "|%.17g|%.17g", s.imu.rate_hz, s.duration);
-  return k + buf;
-}
+// The truth a worker needs is regenerated from the scenario (deterministic) and
+// kept while consecutive jobs share it (truth_key, scenario.hpp).
 
 // Rank 0's temporary files, removed by the signal handler itself. When Open MPI
 // stops a job (a dead rank, Ctrl-C on mpirun, scancel) rank 0 gets SIGTERM and
