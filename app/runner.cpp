@@ -236,6 +236,9 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
       return;
     }
     const double t = static_cast<double>(k) * dt;
+    const bool output_epoch = k == next_out;  // k % out_every == 0
+    if (output_epoch) next_out += out_every;
+    const bool record_epoch = output_epoch && out_k < rec.error.front().rows();
     // 1. GNSS update at this epoch.
     const bool gnss_epoch = gnss_every > 0 && k == next_gnss;  // k % gnss_every == 0, k > 0
     if (gnss_epoch) next_gnss += gnss_every;
@@ -254,15 +257,14 @@ void run_trial_n(const Scenario& s, const sim::Truth& truth, std::int64_t trial,
         r = filter.update_position(fix.r_ea_e, ned_to_ecef_cov(C, Rp_ned));
       }
       if (rec.nis_count < rec.nis.size()) rec.add_nis(t, r.nis);
-      if (!filter_healthy(filter) || !std::isfinite(r.nis)) {
+      // (a statistics epoch at this step checks the same P below, and shares its factor with the NEES)
+      if (!std::isfinite(r.nis) || (!record_epoch && !filter_healthy(filter))) {
         rec.mark_diverged(out_k);
         break;
       }
     }
     // 2. Statistics epoch.
-    const bool output_epoch = k == next_out;  // k % out_every == 0
-    if (output_epoch) next_out += out_every;
-    if (output_epoch && out_k < rec.error.front().rows()) {
+    if (record_epoch) {
       if (stop && stop->load(std::memory_order_relaxed)) {
         rec.mark_diverged(-2);  // aborted: the runner discards it
         return;

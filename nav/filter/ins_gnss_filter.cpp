@@ -53,7 +53,9 @@ template <int N>
 void InsGnssFilter<N>::propagate(const ImuIncrement& measured, double dt) {
   const ImuIncrement c = correct_increment(measured, applied_.b_a, applied_.b_g, A_a_, A_g_, dt);
   const Matrix3d C_b_e_old = ins_.C_b_e;
-  ins_ = mechanize(ins_, c, dt);
+  const bool orthonormalize = ++steps_since_orthonormal_ >= kOrthonormalizeInterval;
+  if (orthonormalize) steps_since_orthonormal_ = 0;
+  ins_ = mechanize(ins_, c, dt, orthonormalize);
   const double inv_dt = 1.0 / dt;
   w_ib_b_ = c.dtheta_ib_b * inv_dt;
   block_.add(C_b_e_old, ins_.C_b_e, c.dv_ib_b * inv_dt, w_ib_b_, dt);

@@ -64,6 +64,12 @@ struct UpdateResult {
   Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();           // H P^- H^T + R
 };
 
+/// The INS DCM is orthonormalized (Groves 5.79) every this many IMU steps: the
+/// attitude update is exact up to rounding (~1e-16 per step), so the error the
+/// correction removes stays at a few 1e-16 in between, and 15 of 16 steps save
+/// the correction's two 3 x 3 products.
+inline constexpr int kOrthonormalizeInterval = 16;
+
 template <int N>
 class InsGnssFilter {
  public:
@@ -122,6 +128,7 @@ class InsGnssFilter {
   Vector3d w_ib_b_ = Vector3d::Zero();   // last corrected angular rate [rad/s]
   DynamicsAccumulator<N> block_;
   int rejected_updates_ = 0;
+  int steps_since_orthonormal_ = 0;  // mechanization steps since the last DCM orthonormalization
 };
 
 extern template class InsGnssFilter<15>;

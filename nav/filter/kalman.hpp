@@ -2,8 +2,8 @@
 // measurement update with an optional chi-square gate
 // (seed (17)-(21) open loop, (22)-(26) closed loop; EQUATIONS.md "Kalman filter").
 // Every function works in place on caller-owned storage, for any state size N
-// and measurement size M, without heap allocation. The gain is obtained by an
-// LLT solve of S (never an explicit inverse).
+// and measurement size M, without heap allocation. The gain is obtained by
+// triangular solves with the Cholesky factor of S (never an explicit inverse).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -23,18 +23,20 @@ template <int N>
 bool cholesky(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& L) {
   L.setZero();
   // Two columns per pass share the loads of L(i, k); each element still
-  // subtracts its products in the order k = 0, 1, ...
+  // subtracts its products in the order k = 0, 1, ... The updates run over
+  // all N rows (a fixed trip count the compiler unrolls and vectorizes
+  // without remainder loops); rows above the diagonal are discarded.
   int j = 0;
   for (; j + 1 < N; j += 2) {
     double c0[N], c1[N];
-    for (int i = j; i < N; ++i) {
+    for (int i = 0; i < N; ++i) {
       c0[i] = A(i, j);
       c1[i] = A(i, j + 1);
     }
     for (int k = 0; k < j; ++k) {
       const double a = L(j, k), b = L(j + 1, k);
       const double* l = L.data() + k * N;
-      for (int i = j; i < N; ++i) {
+      for (int i = 0; i < N; ++i) {
         c0[i] -= l[i] * a;
         c1[i] -= l[i] * b;
       }
@@ -74,6 +76,48 @@ inline void syrk_upper(const double* __restrict a, double* __restrict c) {
     for (int i = 0; i <= j; ++i) c[i + j * LDC] = acc[i];
   }
 }
+/// K = G (L L^T)^-1 for G (R x M) and a lower Cholesky factor L (M x M):
+/// Z L^T = G by forward, then K L = Z by backward substitution over the
+/// columns, each column a vector over the R rows (R = N: the Kalman gain).
+template <int R, int M>
+inline void solve_right_llt(const Eigen::Matrix<double, R, M>& G, const Eigen::Matrix<double, M, M>& L,
+                            Eigen::Matrix<double, R, M>& K) {
+  Eigen::Matrix<double, R, M> Z;
+  for (int j = 0; j < M; ++j) {
+    double z[R];
+    for (int i = 0; i < R; ++i) z[i] = G(i, j);
+    for (int k = 0; k < j; ++k) {
+      const double l = L(j, k);
+      for (int i = 0; i < R; ++i) z[i] -= Z(i, k) * l;
+    }
+    const double inv = 1.0 / L(j, j);
+    for (int i = 0; i < R; ++i) Z(i, j) = z[i] * inv;
+  }
+  for (int j = M - 1; j >= 0; --j) {
+    double z[R];
+    for (int i = 0; i < R; ++i) z[i] = Z(i, j);
+    for (int k = j + 1; k < M; ++k) {
+      const double l = L(k, j);
+      for (int i = 0; i < R; ++i) z[i] -= K(i, k) * l;
+    }
+    const double inv = 1.0 / L(j, j);
+    for (int i = 0; i < R; ++i) K(i, j) = z[i] * inv;
+  }
+}
+
+/// |L^-1 v|^2 = v^T (L L^T)^-1 v for a lower Cholesky factor L (forward substitution).
+template <int M>
+inline double inverse_quadratic_form(const Eigen::Matrix<double, M, M>& L, const Eigen::Matrix<double, M, 1>& v) {
+  double w[M];
+  double q = 0.0;
+  for (int i = 0; i < M; ++i) {
+    double t = v(i);
+    for (int k = 0; k < i; ++k) t -= L(i, k) * w[k];
+    w[i] = t / L(i, i);
+    q += w[i] * w[i];
+  }
+  return q;
+}
 }  // namespace detail
 
 /// Outcome of one measurement update.
@@ -81,7 +125,7 @@ template <int N, int M>
 struct KalmanUpdateResult {
   bool accepted = false;              // the state and covariance were updated
   bool gated = false;                 // rejected because nis > gate threshold
-  bool innovation_cov_ok = true;      // S = H P H^T + R was positive definite (LLT succeeded)
+  bool innovation_cov_ok = true;      // S = H P H^T + R was positive definite (its Cholesky factor exists)
   double nis = 0.0;                   // v^T S^-1 v
   Eigen::Matrix<double, M, 1> innovation = Eigen::Matrix<double, M, 1>::Zero();  // v = z - H x^-
   Eigen::Matrix<double, M, M> S = Eigen::Matrix<double, M, M>::Zero();           // H P^- H^T + R
@@ -110,7 +154,7 @@ void predict(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, con
 
 /// Measurement update of z = H x + v, v ~ N(0, R):
 ///   v = z - H x^-, S = H P^- H^T + R, NIS = v^T S^-1 v,
-///   K = P^- H^T S^-1 (seed (21), via LLT of S), x^+ = x^- + K v (seed (19)),
+///   K = P^- H^T S^-1 (seed (21), via the Cholesky factor of S), x^+ = x^- + K v (seed (19)),
 ///   P^+ = (I - K H) P^- (I - K H)^T + K R K^T (Joseph, seed (20), (25)).
 /// gate_threshold > 0 rejects the update (state and covariance untouched)
 /// when NIS > gate_threshold; the caller computes the threshold from a
@@ -131,18 +175,17 @@ KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Ma
   Eigen::Matrix<double, M, 1> Hx;
   gemm<M, N, 1, M, N, M, false>(H.data(), x.data(), Hx.data());
   out.innovation = z - Hx;
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(out.S);
-  if (llt.info() != Eigen::Success) {
+  Eigen::Matrix<double, M, M> L_S;  // S = L_S L_S^T
+  if (!cholesky<M>(out.S, L_S)) {
     out.innovation_cov_ok = false;
     return out;
   }
-  out.nis = out.innovation.dot(llt.solve(out.innovation));
+  out.nis = detail::inverse_quadratic_form<M>(L_S, out.innovation);
   if (gate_threshold > 0.0 && !(out.nis <= gate_threshold)) {
     out.gated = true;
     return out;
   }
-  // K^T = S^-1 (P H^T)^T since S is symmetric.
-  out.K = llt.solve(PHt.transpose()).transpose();
+  detail::solve_right_llt<N, M>(PHt, L_S, out.K);  // K = P H^T S^-1
   gemm<N, M, 1, N, M, N, true>(out.K.data(), out.innovation.data(), x.data());  // x += K v
   // Joseph form as a Gram matrix: with P^- = L L^T and R = L_R L_R^T,
   // P^+ = W1 W1^T + W2 W2^T, W1 = (I - K H) L = L - K (H L), W2 = K L_R.
@@ -152,9 +195,8 @@ KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Ma
   // would carry an error eps |I - KH|^2 |P|. Falls back to that product if P^-
   // or R is not PD. W = [W1 W2] (N x (N + M)), P^+ = W W^T (upper triangle, mirrored).
   Eigen::Matrix<double, N, N> L;
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt_R(R);
-  if (cholesky<N>(P, L) && llt_R.info() == Eigen::Success) {
-    const Eigen::Matrix<double, M, M> L_R = llt_R.matrixL();
+  Eigen::Matrix<double, M, M> L_R;
+  if (cholesky<N>(P, L) && cholesky<M>(R, L_R)) {
     Eigen::Matrix<double, M, N> HL;
     gemm<M, N, N, M, N, M, false>(H.data(), L.data(), HL.data());
     Eigen::Matrix<double, N, N + M> W;

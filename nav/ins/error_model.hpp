@@ -377,6 +377,9 @@ inline void gemm_nt(const double* __restrict a, const double* __restrict b, doub
 }
 }  // namespace detail
 
+/// Phi = [nn ns; 0 diag(ss)] (navigation states first). The attitude rows of
+/// nn are [A00 0 0]: F has no attitude-from-velocity or -position term
+/// (seed (16), Groves 14.2.3), so no power of F has one; structured_congruence relies on it.
 template <int N>
 struct StructuredTransition {
   static constexpr int S = N - 9;
@@ -438,6 +441,7 @@ StructuredTransition<N> structured_transition(const SquareMatrix<N>& Phi) {
   constexpr int S = N - 9;
   StructuredTransition<N> t;
   t.nn = Phi.template topLeftCorner<9, 9>();
+  t.nn.template block<3, 6>(0, 3).setZero();  // zero in exact arithmetic (StructuredTransition)
   t.ns = Phi.template topRightCorner<9, S>();
   t.ss = Phi.template bottomRightCorner<S, S>().diagonal();
   return t;
@@ -466,15 +470,25 @@ void structured_congruence(SquareMatrix<N>& P, const StructuredTransition<N>& Ph
   const double* p = P.data();
   const double* A = Phi.nn.data();
   const double* B = Phi.ns.data();
+  // A's attitude rows are [A00 0 0] (StructuredTransition), so those rows of
+  // the products need only A00; zeros skipped are exact, the sums the same bits.
   Eigen::Matrix<double, 9, S> Y;
-  gemm<9, 9, S, 9, N, 9, false>(A, p + 9 * N, Y.data());      // A Pns
-  gemm<9, S, S, 9, N, 9, true>(B, p + 9 * N + 9, Y.data());   // + B Pss
+  gemm<3, 3, S, 9, N, 9, false>(A, p + 9 * N, Y.data());              // A Pns: attitude rows
+  gemm<6, 9, S, 9, N, 9, false>(A + 3, p + 9 * N, Y.data() + 3);      //        velocity, position rows
+  gemm<9, S, S, 9, N, 9, true>(B, p + 9 * N + 9, Y.data());           // + B Pss
   Eigen::Matrix<double, 9, 9> X;
-  gemm<9, 9, 9, 9, N, 9, false>(A, p, X.data());              // A Pnn
-  gemm<9, S, 9, 9, N, 9, true>(B, p + 9, X.data());           // + B Psn
+  gemm<3, 3, 9, 9, N, 9, false>(A, p, X.data());                      // A Pnn: attitude rows
+  gemm<6, 9, 9, 9, N, 9, false>(A + 3, p, X.data() + 3);              //        velocity, position rows
+  gemm<9, S, 9, 9, N, 9, true>(B, p + 9, X.data());                   // + B Psn
+  // P'nn = X A^T + Y B^T, its upper triangle by 3-column blocks (rows 0..2,
+  // 0..5, 0..8); attitude columns: A00 only.
   Eigen::Matrix<double, 9, 9> Pnn;
-  gemm_nt<9, 9, 9, 9, 9, 9, false>(X.data(), A, Pnn.data());  // X A^T
-  gemm_nt<9, S, 9, 9, 9, 9, true>(Y.data(), B, Pnn.data());   // + Y B^T
+  gemm_nt<3, 3, 3, 9, 9, 9, false>(X.data(), A, Pnn.data());
+  gemm_nt<3, S, 3, 9, 9, 9, true>(Y.data(), B, Pnn.data());
+  gemm_nt<6, 9, 3, 9, 9, 9, false>(X.data(), A + 3, Pnn.data() + 27);
+  gemm_nt<6, S, 3, 9, 9, 9, true>(Y.data(), B + 3, Pnn.data() + 27);
+  gemm_nt<9, 9, 3, 9, 9, 9, false>(X.data(), A + 6, Pnn.data() + 54);
+  gemm_nt<9, S, 3, 9, 9, 9, true>(Y.data(), B + 6, Pnn.data() + 54);
   for (int j = 0; j < 9; ++j)
     for (int i = 0; i <= j; ++i) P(i, j) = P(j, i) = Pnn(i, j);  // from the upper triangle
   for (int j = 0; j < S; ++j) {

@@ -93,30 +93,41 @@ Matrix3d average_attitude(const Matrix3d& C_b_e_old, const Vector3d& alpha, doub
 // Rodrigues coefficients computed once, series instead of sin/cos for small
 // angles, the z-axis structure of Omega_ie used, and the interval-average
 // attitude applied to dv directly instead of being formed as a matrix.
-NavState mechanize(const NavState& old, const ImuIncrement& inc, double dt) {
+NavState mechanize(const NavState& old, const ImuIncrement& inc, double dt, bool orthonormalize) {
   NavState s;
   const Vector3d& alpha = inc.dtheta_ib_b;
-  const RodriguesCoefficients k = rodrigues_from_square(alpha.squaredNorm());
+  const double x2 = alpha.squaredNorm();
+  const RodriguesCoefficients k = rodrigues_from_square(x2);
   double ce = 1.0, se = 0.0;
   earth_angle(dt, ce, se);
 
   // Attitude: C_b_e(+) = C_{e-}^{e+} C_b_e(-) C_{b+}^{b-}, C_{b+}^{b-} = exp_so3(alpha)
-  // = I + a [alpha x] + b [alpha x]^2 (Rodrigues, Groves 2.23)
-  // (one first-order orthonormality correction, Groves (5.79): rounding in the
-  // product otherwise biases the determinant by ~1e-16 per step, which over an
-  // hour at 100 Hz mis-scales the specific force by 4e-11 of g)
-  const Matrix3d A = skew(alpha);
-  Matrix3d E;
-  E.noalias() = k.b * (A * A);
-  E += k.a * A;
-  E.diagonal().array() += 1.0;
+  // = I + a [alpha x] + b [alpha x]^2 (Rodrigues, Groves 2.23). With
+  // [alpha x]^2 = alpha alpha^T - |alpha|^2 I the product needs no 3 x 3 x 3 multiplication:
+  //   C E = (1 - b |alpha|^2) C + a C [alpha x] + b (C alpha) alpha^T,
+  // column j of C [alpha x] being C ([alpha x] e_j), e.g. alpha_z C_1 - alpha_y C_2 for j = 0.
+  const Matrix3d& C = old.C_b_e;
+  const Vector3d Calpha = C * alpha;
+  const double s0 = 1.0 - k.b * x2;
   Matrix3d CE;
-  CE.noalias() = old.C_b_e * E;
+  CE.col(0) = s0 * C.col(0) + k.a * (alpha(2) * C.col(1) - alpha(1) * C.col(2)) + (k.b * alpha(0)) * Calpha;
+  CE.col(1) = s0 * C.col(1) + k.a * (alpha(0) * C.col(2) - alpha(2) * C.col(0)) + (k.b * alpha(1)) * Calpha;
+  CE.col(2) = s0 * C.col(2) + k.a * (alpha(1) * C.col(0) - alpha(0) * C.col(1)) + (k.b * alpha(2)) * Calpha;
   const Matrix3d C_new = rotate_about_z(ce, se, CE);
-  Matrix3d CCt;
-  CCt.noalias() = C_new * C_new.transpose();
-  s.C_b_e.noalias() = 1.5 * C_new;
-  s.C_b_e.noalias() -= 0.5 * (CCt * C_new);
+  if (orthonormalize) {
+    // First-order orthonormality correction, Groves (5.79): C <- 1.5 C - 0.5 C C^T C.
+    // Rounding in the product biases the determinant by ~1e-16 per step, which
+    // over an hour at 100 Hz would mis-scale the specific force by 4e-11 of g;
+    // the exact factors (Rodrigues, Earth rotation) add nothing to it, so
+    // correcting every few steps (InsGnssFilter: kOrthonormalizeInterval) keeps
+    // |C C^T - I| at the rounding level.
+    Matrix3d CCt;
+    CCt.noalias() = C_new * C_new.transpose();
+    s.C_b_e.noalias() = 1.5 * C_new;
+    s.C_b_e.noalias() -= 0.5 * (CCt * C_new);
+  } else {
+    s.C_b_e = C_new;
+  }
 
   // Specific force resolved in ECEF over the interval, dv_ib_e = C_bbar_e dv_ib_b with
   // C_bbar_e of average_attitude() (Groves (5.84) + the second-order Earth-rotation terms):

@@ -34,7 +34,10 @@ Matrix3d average_attitude(const Matrix3d& C_b_e_old, const Vector3d& dtheta_ib_b
 
 /// One mechanization step over dt [s] (> 0; negative dt integrates backward):
 /// attitude (precise), specific force (interval average), velocity (gravity at
-/// the old position, Coriolis), position (trapezoidal).
-NavState mechanize(const NavState& old, const ImuIncrement& inc, double dt);
+/// the old position, Coriolis), position (trapezoidal). orthonormalize: apply
+/// the first-order orthonormality correction of the DCM (Groves 5.79) after the
+/// attitude update; a caller may skip it on most steps (it only removes the
+/// rounding error of the products, ~1e-16 per step) to save its two 3 x 3 products.
+NavState mechanize(const NavState& old, const ImuIncrement& inc, double dt, bool orthonormalize = true);
 
 }  // namespace navmc::nav
