@@ -20,6 +20,7 @@
 #include "app/commands.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "nav/core/cpu.hpp"
 #include "navmc/version.hpp"
 #include "sim/trajectory/truth.hpp"
 
@@ -61,6 +62,7 @@ std::string build_flavour() {
 #if defined(__FMA__)
   s += "+FMA";
 #endif
+  s += std::string(", kernels ") + nav::cpu::simd_name(nav::cpu::simd());
 #if !defined(NDEBUG)
   s += ", assertions ON (not a Release build)";
 #endif

@@ -1,5 +1,6 @@
 # nav/: the estimator. Depends on Eigen alone; knows nothing of truth, scenarios or trials.
 add_library(navmc_nav
+  core/cpu.cpp
   core/rotation.cpp
   core/earth.cpp
   ins/mechanization.cpp
@@ -22,7 +23,7 @@ install(TARGETS navmc_nav EXPORT navmcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES core/constants.hpp core/earth.hpp core/rotation.hpp DESTINATION include/navmc/nav/core)
+install(FILES core/constants.hpp core/cpu.hpp core/earth.hpp core/rotation.hpp DESTINATION include/navmc/nav/core)
 install(FILES ins/mechanization.hpp ins/error_state.hpp ins/error_model.hpp DESTINATION include/navmc/nav/ins)
 install(FILES gnss/loosely_coupled.hpp DESTINATION include/navmc/nav/gnss)
 install(FILES filter/ins_gnss_filter.hpp filter/kalman.hpp DESTINATION include/navmc/nav/filter)

@@ -20,7 +20,7 @@ namespace navmc::nav {
 /// column, vectorized across rows; no heap allocation. Used where Eigen's
 /// blocked LLT carries a large fixed overhead (N = 15..33).
 template <int N>
-bool cholesky(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& L) {
+[[gnu::always_inline]] inline bool cholesky(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, N>& L) {
   L.setZero();
   // Two columns per pass share the loads of L(i, k); each element still
   // subtracts its products in the order k = 0, 1, ... The updates run over
@@ -65,7 +65,7 @@ namespace detail {
 /// Upper triangle of C = A A^T (A: R x K, leading dimension LDA; C: R x R, LDC),
 /// each element accumulated in the order k = 0, 1, ...
 template <int R, int K, int LDA, int LDC>
-inline void syrk_upper(const double* __restrict a, double* __restrict c) {
+[[gnu::always_inline]] inline void syrk_upper(const double* __restrict a, double* __restrict c) {
   for (int j = 0; j < R; ++j) {
     double acc[R];
     for (int i = 0; i <= j; ++i) acc[i] = 0.0;
@@ -80,7 +80,7 @@ inline void syrk_upper(const double* __restrict a, double* __restrict c) {
 /// Z L^T = G by forward, then K L = Z by backward substitution over the
 /// columns, each column a vector over the R rows (R = N: the Kalman gain).
 template <int R, int M>
-inline void solve_right_llt(const Eigen::Matrix<double, R, M>& G, const Eigen::Matrix<double, M, M>& L,
+[[gnu::always_inline]] inline void solve_right_llt(const Eigen::Matrix<double, R, M>& G, const Eigen::Matrix<double, M, M>& L,
                             Eigen::Matrix<double, R, M>& K) {
   Eigen::Matrix<double, R, M> Z;
   for (int j = 0; j < M; ++j) {
@@ -107,7 +107,7 @@ inline void solve_right_llt(const Eigen::Matrix<double, R, M>& G, const Eigen::M
 
 /// |L^-1 v|^2 = v^T (L L^T)^-1 v for a lower Cholesky factor L (forward substitution).
 template <int M>
-inline double inverse_quadratic_form(const Eigen::Matrix<double, M, M>& L, const Eigen::Matrix<double, M, 1>& v) {
+[[gnu::always_inline]] inline double inverse_quadratic_form(const Eigen::Matrix<double, M, M>& L, const Eigen::Matrix<double, M, 1>& v) {
   double w[M];
   double q = 0.0;
   for (int i = 0; i < M; ++i) {
@@ -160,10 +160,11 @@ void predict(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, con
 /// when NIS > gate_threshold; the caller computes the threshold from a
 /// chi-square quantile with M degrees of freedom. A non positive-definite S
 /// also rejects the update.
+namespace detail {
 template <int N, int M>
-KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P,
-                                       const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
-                                       const Eigen::Matrix<double, M, M>& R, double gate_threshold = 0.0) {
+[[gnu::always_inline]] inline KalmanUpdateResult<N, M> joseph_update_kernel(
+    Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const Eigen::Matrix<double, M, 1>& z,
+    const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R, double gate_threshold) {
   using detail::gemm;
   using detail::gemm_nt;
   KalmanUpdateResult<N, M> out;
@@ -218,6 +219,26 @@ KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Ma
   P = P.template selfadjointView<Eigen::Upper>();
   out.accepted = true;
   return out;
+}
+#if defined(NAVMC_DISPATCH_AVX2)
+template <int N, int M>
+__attribute__((target("avx2"))) KalmanUpdateResult<N, M> joseph_update_avx2(
+    Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const Eigen::Matrix<double, M, 1>& z,
+    const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R, double gate_threshold) {
+  return joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold);
+}
+#endif
+}  // namespace detail
+
+/// The measurement update above, in its AVX2 build when the CPU has it.
+template <int N, int M>
+KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P,
+                                       const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
+                                       const Eigen::Matrix<double, M, M>& R, double gate_threshold = 0.0) {
+#if defined(NAVMC_DISPATCH_AVX2)  // the same bits (nav/core/cpu.hpp)
+  if (cpu::simd() == cpu::Simd::avx2) return detail::joseph_update_avx2<N, M>(x, P, z, H, R, gate_threshold);
+#endif
+  return detail::joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold);
 }
 
 }  // namespace navmc::nav

@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "nav/core/cpu.hpp"
 #include "nav/ins/error_state.hpp"
 
 namespace navmc::nav {
@@ -351,7 +352,7 @@ namespace detail {
 /// k = 0, 1, ..., K-1 (vectorized across rows only), so the result does not
 /// depend on the instruction set.
 template <int R, int K, int C, int LDA, int LDB, int LDC, bool Acc>
-inline void gemm(const double* __restrict a, const double* __restrict b, double* __restrict c) {
+[[gnu::always_inline]] inline void gemm(const double* __restrict a, const double* __restrict b, double* __restrict c) {
   for (int j = 0; j < C; ++j) {
     double acc[R];
     for (int i = 0; i < R; ++i) acc[i] = Acc ? c[i + j * LDC] : 0.0;
@@ -364,7 +365,7 @@ inline void gemm(const double* __restrict a, const double* __restrict b, double*
 }
 /// C (R x C) (+)= A (R x K) B^T, B stored as C x K.
 template <int R, int K, int C, int LDA, int LDB, int LDC, bool Acc>
-inline void gemm_nt(const double* __restrict a, const double* __restrict b, double* __restrict c) {
+[[gnu::always_inline]] inline void gemm_nt(const double* __restrict a, const double* __restrict b, double* __restrict c) {
   for (int j = 0; j < C; ++j) {
     double acc[R];
     for (int i = 0; i < R; ++i) acc[i] = Acc ? c[i + j * LDC] : 0.0;
@@ -462,8 +463,11 @@ SquareMatrix<N> dense(const StructuredTransition<N>& t) {
 /// symmetric on exit. With P = [Pnn Pns; Psn Pss] and Phi = [A B; 0 D]:
 ///   Y = A Pns + B Pss,  X = A Pnn + B Psn,
 ///   P'nn = X A^T + Y B^T,  P'ns = Y D,  P'ss = D Pss D.
+/// (The kernels are always inlined so that their AVX2 builds below compile
+/// the whole body, gemm loops included, for the wider vectors.)
+namespace detail {
 template <int N>
-void structured_congruence(SquareMatrix<N>& P, const StructuredTransition<N>& Phi) {
+[[gnu::always_inline]] inline void structured_congruence_kernel(SquareMatrix<N>& P, const StructuredTransition<N>& Phi) {
   constexpr int S = N - 9;
   using detail::gemm;
   using detail::gemm_nt;
@@ -498,6 +502,24 @@ void structured_congruence(SquareMatrix<N>& P, const StructuredTransition<N>& Ph
   if (!(Phi.ss.array() == 1.0).all())  // P_ij ps_i ps_j, the product formed once so P stays exactly symmetric
     P.template bottomRightCorner<S, S>().array() *= (Phi.ss * Phi.ss.transpose()).array();
 }
+#if defined(NAVMC_DISPATCH_AVX2)
+template <int N>
+__attribute__((target("avx2"))) void structured_congruence_avx2(SquareMatrix<N>& P,
+                                                               const StructuredTransition<N>& Phi) {
+  structured_congruence_kernel<N>(P, Phi);
+}
+#endif
+}  // namespace detail
+
+/// P <- Phi P Phi^T (see detail::structured_congruence_kernel); the AVX2 build
+/// when the CPU has it (nav/core/cpu.hpp: the same bits).
+template <int N>
+void structured_congruence(SquareMatrix<N>& P, const StructuredTransition<N>& Phi) {
+#if defined(NAVMC_DISPATCH_AVX2)
+  if (cpu::simd() == cpu::Simd::avx2) return detail::structured_congruence_avx2<N>(P, Phi);
+#endif
+  detail::structured_congruence_kernel<N>(P, Phi);
+}
 
 /// x <- Phi x for a structured Phi.
 template <int N>
@@ -525,19 +547,41 @@ void add_noise_density(SquareMatrix<N>& P, const NoiseDensityBlocks<N>& Qc, doub
 /// enters as P <- Phi (P + Qc T/2) Phi^T + Qc T/2 (the same sum, one
 /// congruence instead of two). x (open loop; nullptr in closed loop) <- Phi x.
 /// The same result as discretize() + predict() up to rounding.
+namespace detail {
 template <int N>
-void structured_predict(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x, const ErrorDynamicsBlocks<N>& F,
-                        const NoiseDensityBlocks<N>& Qc, double T, Discretization method) {
+[[gnu::always_inline]] inline void structured_predict_kernel(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x,
+                                                             const ErrorDynamicsBlocks<N>& F,
+                                                             const NoiseDensityBlocks<N>& Qc, double T,
+                                                             Discretization method) {
   const StructuredTransition<N> Phi = structured_transition<N>(F, T, method);
   if (x) structured_transition_apply<N>(*x, Phi);
   if (method == Discretization::trapezoidal) {
     add_noise_density<N>(P, Qc, 0.5 * T);
-    structured_congruence<N>(P, Phi);
+    structured_congruence_kernel<N>(P, Phi);
     add_noise_density<N>(P, Qc, 0.5 * T);
   } else {
-    structured_congruence<N>(P, Phi);
+    structured_congruence_kernel<N>(P, Phi);
     add_noise_density<N>(P, Qc, T);
   }
+}
+#if defined(NAVMC_DISPATCH_AVX2)
+template <int N>
+__attribute__((target("avx2"))) void structured_predict_avx2(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x,
+                                                            const ErrorDynamicsBlocks<N>& F,
+                                                            const NoiseDensityBlocks<N>& Qc, double T,
+                                                            Discretization method) {
+  structured_predict_kernel<N>(P, x, F, Qc, T, method);
+}
+#endif
+}  // namespace detail
+
+template <int N>
+void structured_predict(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x, const ErrorDynamicsBlocks<N>& F,
+                        const NoiseDensityBlocks<N>& Qc, double T, Discretization method) {
+#if defined(NAVMC_DISPATCH_AVX2)
+  if (cpu::simd() == cpu::Simd::avx2) return detail::structured_predict_avx2<N>(P, x, F, Qc, T, method);
+#endif
+  detail::structured_predict_kernel<N>(P, x, F, Qc, T, method);
 }
 
 extern template SquareMatrix<15> error_dynamics<15>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);

@@ -1,11 +1,12 @@
 #include "sim/random/rng.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "nav/core/cpu.hpp"
 
 #if defined(__SSE2__) && !defined(NAVMC_RNG_SCALAR)
 #include <emmintrin.h>
@@ -132,11 +133,6 @@ __attribute__((target("avx2"))) void philox8_avx2(const std::uint32_t* lo, const
   _mm256_storeu_si256(o + 3, _mm256_permute2x128_si256(c, d, 0x31));
 }
 
-bool cpu_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") != 0;
-}
-const bool kHasAvx2 = cpu_has_avx2();
 }  // namespace
 #endif
 
@@ -146,7 +142,7 @@ void Rng::refill() {
   // the same bits as philox4x32_10 (tested against it).
 #if defined(NAVMC_RNG_AVX2)
   static_assert(kBlocks == 8);
-  if (kHasAvx2) {
+  if (nav::cpu::simd() == nav::cpu::Simd::avx2) {
     alignas(32) std::uint32_t lo[8], hi[8];
     for (int j = 0; j < 8; ++j) {
       const std::uint64_t b = next_block_ + static_cast<std::uint64_t>(j);

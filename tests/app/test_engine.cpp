@@ -1,5 +1,5 @@
 // The Monte-Carlo engine against theory: Schuler responses of free inertial,
-// thread-count independence of the result file, per-trial data read back and
+// thread-count and instruction-set independence of the result file, per-trial data read back and
 // recomputed independently, and a matched filter's consistency.
 #include <gtest/gtest.h>
 
@@ -14,6 +14,7 @@
 #include "app/commands.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "nav/core/cpu.hpp"
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"
 #include "sim/trajectory/truth.hpp"
@@ -128,41 +129,74 @@ void collect(const analysis::h5::Group& g, const std::string& prefix,
 }
 }  // namespace
 
-TEST(Engine, ThreadCountDoesNotChangeABit) {
-  const fs::path dir = fs::temp_directory_path() / ("navmc_threads_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::vector<std::vector<std::pair<std::string, analysis::h5::Array>>> files;
-  for (int threads : {1, 2}) {
-    app::RunCommand c;
-    c.scenario = data("matched_car.yaml");
-    // Not `"t" + std::to_string(threads)`: GCC 12's -Wrestrict gives a false
-    // positive for operator+(const char*, std::string&&) with a one-character
-    // literal (a memcpy "overlap" of 2^63 bytes inside std::string::insert;
-    // GCC PR 105329/105651, fixed in later GCC). Appending says the same.
-    c.output = (dir / "t").string() + std::to_string(threads) + ".h5";
-    c.threads = threads;
-    c.trials = 13;  // not a multiple of the block size
-    c.quiet = true;
-    c.force = true;
-    c.set = {"duration=3 min", "output.per_trial=true"};
-    ASSERT_EQ(app::cmd_run(c), 0);
-    auto f = analysis::h5::File::open_read(c.output);
-    files.emplace_back();
-    collect(f.root(), "", files.back());
-  }
-  ASSERT_EQ(files[0].size(), files[1].size());
-  ASSERT_GT(files[0].size(), 20u);
-  for (std::size_t i = 0; i < files[0].size(); ++i) {
-    EXPECT_EQ(files[0][i].first, files[1][i].first);
-    EXPECT_EQ(files[0][i].second.shape, files[1][i].second.shape) << files[0][i].first;
+using H5Contents = std::vector<std::pair<std::string, analysis::h5::Array>>;
+
+// Runs tests/app/data/matched_car.yaml (13 trials, per-trial output on) and
+// returns every dataset of the result file.
+H5Contents run_matched_car(const fs::path& file, int threads, const std::vector<std::string>& extra_set = {}) {
+  app::RunCommand c;
+  c.scenario = data("matched_car.yaml");
+  c.output = file.string();
+  c.threads = threads;
+  c.trials = 13;  // not a multiple of the block size
+  c.quiet = true;
+  c.force = true;
+  c.set = {"duration=3 min", "output.per_trial=true"};
+  c.set.insert(c.set.end(), extra_set.begin(), extra_set.end());
+  EXPECT_EQ(app::cmd_run(c), 0);
+  auto f = analysis::h5::File::open_read(c.output);
+  H5Contents out;
+  collect(f.root(), "", out);
+  return out;
+}
+
+void expect_same_bits(const H5Contents& x, const H5Contents& y) {
+  ASSERT_EQ(x.size(), y.size());
+  ASSERT_GT(x.size(), 20u);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_EQ(x[i].first, y[i].first);
+    EXPECT_EQ(x[i].second.shape, y[i].second.shape) << x[i].first;
     // bitwise: NaN == NaN by bits. An empty dataset has data() == nullptr, and
     // memcmp(nullptr, nullptr, 0) is undefined behaviour (UBSan: nonnull
     // argument), so empty ones are compared by size alone (the shapes above).
-    const auto& a = files[0][i].second.data;
-    const auto& b = files[1][i].second.data;
-    ASSERT_EQ(a.size(), b.size()) << files[0][i].first;
+    const auto& a = x[i].second.data;
+    const auto& b = y[i].second.data;
+    ASSERT_EQ(a.size(), b.size()) << x[i].first;
     if (!a.empty()) {
-      EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double))) << files[0][i].first;
+      EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double))) << x[i].first;
+    }
+  }
+}
+
+TEST(Engine, ThreadCountDoesNotChangeABit) {
+  const fs::path dir = fs::temp_directory_path() / ("navmc_threads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Not `"t" + std::to_string(threads)`: GCC 12's -Wrestrict gives a false
+  // positive for operator+(const char*, std::string&&) with a one-character
+  // literal (a memcpy "overlap" of 2^63 bytes inside std::string::insert;
+  // GCC PR 105329/105651, fixed in later GCC). Appending says the same.
+  const H5Contents one = run_matched_car((dir / "t").string() + "1.h5", 1);
+  const H5Contents two = run_matched_car((dir / "t").string() + "2.h5", 2);
+  expect_same_bits(one, two);
+  fs::remove_all(dir);
+}
+
+// The AVX2 builds of the kernels (nav/core/cpu.hpp) against the baseline
+// (SSE2) build, for each state size and both loop architectures: the same bits.
+TEST(Engine, SimdPathDoesNotChangeABit) {
+  if (nav::cpu::simd() != nav::cpu::Simd::avx2) GTEST_SKIP() << "this CPU (or NAVMC_SIMD) runs the baseline kernels only";
+  const fs::path dir = fs::temp_directory_path() / ("navmc_simd_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const std::string states : {"biases", "scale_factors", "cross_couplings"}) {
+    for (const std::string loop : {"closed_loop", "open_loop"}) {
+      const std::vector<std::string> set = {"filter.states=" + states, "filter.architecture=" + loop};
+      const H5Contents wide = run_matched_car(dir / "avx2.h5", 2, set);
+      nav::cpu::limit_simd(nav::cpu::Simd::baseline);
+      const H5Contents base = run_matched_car(dir / "baseline.h5", 2, set);
+      nav::cpu::limit_simd(nav::cpu::Simd::avx2);
+      ASSERT_EQ(nav::cpu::simd(), nav::cpu::Simd::avx2);
+      SCOPED_TRACE(states + " " + loop);
+      expect_same_bits(wide, base);
     }
   }
   fs::remove_all(dir);
