@@ -16,7 +16,7 @@ struct BenchCommand {
   std::string output = "results/bench.csv";
   std::vector<int> intervals;             // filter.covariance_interval values; empty: 1, 10 and 20
   std::vector<std::string> states;        // filter.states values; empty: biases, scale_factors, cross_couplings
-  int trials_per_thread = 4;              // trials of each timing run, per thread
+  int trials_per_thread = 8;              // trials of each timing run, per thread
   int repeats = 3;                        // timing runs per point; the best one is reported
   int max_threads = 2;                    // scaling measured from 1 to this many threads
   std::vector<long> rss_trials;           // trial counts of the memory runs; empty: 1000 and 10000

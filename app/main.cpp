@@ -100,7 +100,7 @@ int navmc_main(int argc, char** argv) {
   bench_cmd->add_option("-o,--output", bench.output, "CSV file (default results/bench.csv)");
   bench_cmd->add_option("--states", bench.states, "filter.states values (default: biases scale_factors cross_couplings)");
   bench_cmd->add_option("--interval", bench.intervals, "filter.covariance_interval values (default: 1 10 20)");
-  bench_cmd->add_option("--trials", bench.trials_per_thread, "Trials per thread in each timing run (default 4)");
+  bench_cmd->add_option("--trials", bench.trials_per_thread, "Trials per thread in each timing run (default 8)");
   bench_cmd->add_option("--repeats", bench.repeats, "Timing runs per point, best reported (default 3)");
   bench_cmd->add_option("--threads", bench.max_threads, "Scaling from 1 to this many threads (default 2)");
   bench_cmd->add_option("--rss-trials", bench.rss_trials, "Trial counts of the memory runs (default 1000 10000)");

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <vector>
 
+#include "nav/core/cpu.hpp"
 #include "sim/random/rng.hpp"
 
 namespace navmc::sim {
@@ -73,10 +74,23 @@ TEST(Rng, TrialAloneEqualsTrialInsideARun) {
 }
 
 TEST(Rng, FillNormalEqualsSuccessiveDraws) {
-  Rng a(5, 1, stream::user), b(5, 1, stream::user);
-  std::vector<double> v(1001);
-  a.fill_normal(v.data(), 1001);
-  for (double x : v) EXPECT_EQ(x, b.normal());
+  // One long fill, then fills of 1..9 draws (the sensor asks for 6), which
+  // cross the refill boundaries at every offset; with the AVX2 and the SSE2
+  // refill (nav/core/cpu.hpp). About 1.5% of draws take the slow path.
+  for (const nav::cpu::Simd level : {nav::cpu::Simd::avx2, nav::cpu::Simd::baseline}) {
+    nav::cpu::limit_simd(level);
+    Rng a(5, 1, stream::user), b(5, 1, stream::user);
+    std::vector<double> v(1001);
+    a.fill_normal(v.data(), 1001);
+    for (double x : v) EXPECT_EQ(x, b.normal());
+    for (int rep = 0; rep < 3000; ++rep) {
+      const int n = 1 + rep % 9;
+      a.fill_normal(v.data(), n);
+      for (int i = 0; i < n; ++i) ASSERT_EQ(v[static_cast<std::size_t>(i)], b.normal()) << rep << " " << i;
+    }
+    EXPECT_EQ(a.words_used(), b.words_used());
+  }
+  nav::cpu::limit_simd(nav::cpu::Simd::avx2);
 }
 
 TEST(Rng, RejectsOutOfRangeTrialAndStream) {
