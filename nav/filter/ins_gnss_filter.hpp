@@ -65,9 +65,9 @@ struct UpdateResult {
 };
 
 /// The INS DCM is orthonormalized (Groves 5.79) every this many IMU steps: the
-/// attitude update is exact up to rounding (~1e-16 per step), so the error the
-/// correction removes stays at a few 1e-16 in between, and 15 of 16 steps save
-/// the correction's two 3 x 3 products.
+/// attitude update is exact up to rounding (~1.7e-16 per step), so |C C^T - I|
+/// stays below 3e-15 in between (tests/nav/test_mechanization.cpp), and 15 of
+/// 16 steps save the correction's two 3 x 3 products.
 inline constexpr int kOrthonormalizeInterval = 16;
 
 template <int N>
