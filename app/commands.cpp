@@ -15,6 +15,9 @@
 #include "app/checks.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#ifdef NAVMC_MPI
+#include "app/mpi/distributed.hpp"
+#endif
 #include "navmc/version.hpp"
 #include "sim/imu/imu_allan.hpp"
 #include "sim/trajectory/truth.hpp"
@@ -28,13 +31,6 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-// One line, always: library messages (HDF5's I/O errors embed ctime()) may hold newlines.
-void error_line(std::string msg) {
-  while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
-  for (char& ch : msg)
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  std::fprintf(stderr, "navmc: error: %s\n", msg.c_str());
-}
 
 // Output target: refuse to overwrite without --force; the directory must be
 // creatable. Errors here are bad input (exit 2), found before any work.
@@ -79,6 +75,16 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
 }
 
 }  // namespace
+
+void error_line(std::string msg) {
+#ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0's signal handler may have printed this line already
+  if (mpi::stop_already_reported(msg)) return;
+#endif
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+  for (char& ch : msg)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  std::fprintf(stderr, "navmc: error: %s\n", msg.c_str());
+}
 
 std::atomic<bool>& stop_flag() { return g_stop; }
 

@@ -13,6 +13,10 @@ namespace navmc::app {
 
 inline constexpr int kExitOk = 0, kExitCheckFailed = 1, kExitBadInput = 2, kExitRuntime = 3, kExitInterrupted = 130;
 
+/// Prints "navmc: error: <msg>" as one line on stderr (newlines inside a
+/// library's message become spaces).
+void error_line(std::string msg);
+
 struct RunCommand {
   std::string scenario;
   std::string output;                  // "" : results/<name>.h5

@@ -45,8 +45,6 @@ namespace h5 = analysis::h5;
 
 namespace {
 
-void error_line(const std::string& msg) { std::fprintf(stderr, "navmc: error: %s\n", msg.c_str()); }
-
 // The node at a dotted path ("a.b[2].c"), or nullptr.
 Tree* find_path(Tree& root, std::string_view dotted) {
   Tree* cur = &root;

@@ -31,6 +31,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -45,9 +46,13 @@ enum Tag : int { kJob = 101, kRequest, kAssign, kResult, kError, kQuit };
 
 constexpr std::size_t kBlockBytes = std::size_t{256} << 20;   // largest block message [bytes]
 constexpr std::size_t kWindowBytes = std::size_t{256} << 20;  // rank 0's buffer of early records [bytes]
-constexpr const char* kStopped =
-    "MPI job stopped by a signal (a rank failed, or the job was interrupted or cancelled): "
-    "the trials of this run are discarded and nothing is written";
+// The stop line as rank 0's signal handler writes it (write(2) is
+// async-signal-safe), and its message without prefix and newline.
+constexpr char kStoppedLine[] =
+    "navmc: error: MPI job stopped by a signal (a rank failed, or the job was interrupted or cancelled): "
+    "the trials of this run are discarded and nothing is written\n";
+constexpr std::string_view kStoppedPrefix = "navmc: error: ";
+constexpr std::string_view kStopped(kStoppedLine + kStoppedPrefix.size(), sizeof kStoppedLine - 1 - kStoppedPrefix.size() - 1);
 
 struct World {
   int rank = 0;
@@ -162,9 +167,18 @@ constexpr int kMaxTemps = 8;
 char g_temps[kMaxTemps][4096];
 volatile std::sig_atomic_t g_temp_count = 0;
 
+volatile std::sig_atomic_t g_stop_reported = 0;
+
 extern "C" void on_stop_signal(int) {
   stop_flag().store(true);  // lock-free atomic: safe in a handler
   for (int i = 0; i < g_temp_count; ++i) ::unlink(g_temps[i]);  // async-signal-safe
+  // The error line now, not after unwinding: mpirun relays a rank's output
+  // only while it is still up, and it may kill this rank a moment later.
+  if (!g_stop_reported) {
+    g_stop_reported = 1;
+    const ssize_t ignored = ::write(STDERR_FILENO, kStoppedLine, sizeof kStoppedLine - 1);
+    (void)ignored;
+  }
 }
 
 void arm_temp_removal() {
@@ -423,6 +437,8 @@ void coordinate(Shared& sh, std::int64_t job, std::size_t rb, const std::atomic<
 
 }  // namespace
 
+bool stop_already_reported(const std::string& message) { return g_stop_reported != 0 && message == kStopped; }
+
 bool distributed() { return g_world.size > 1 && g_world.rank == 0; }
 
 RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth, const RunOptions& opt) {
@@ -540,7 +556,7 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
   joiner.join(stopped || !error.empty());
   if (stopped || !error.empty()) {
     progress.abort_line();
-    throw std::runtime_error(stopped ? std::string(kStopped) : error);
+    throw std::runtime_error(stopped ? std::string(kStopped) : error);  // printed by the handler, if it ran
   }
   if (!sh.error.empty()) throw std::runtime_error(sh.error);
   g_world.dirty = false;

@@ -29,6 +29,8 @@
 // OUT.h5.partial for --resume).
 #pragma once
 
+#include <string>
+
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "sim/trajectory/truth.hpp"
@@ -42,6 +44,10 @@ int run_process(int argc, char** argv, int (*command_main)(int, char**));
 /// True on rank 0 of a job with more than one rank: run_monte_carlo then spreads
 /// the trials over the ranks.
 [[nodiscard]] bool distributed();
+
+/// True when `message` is the job-stopped error and rank 0's signal handler
+/// has already printed it (error_line then prints no second line).
+[[nodiscard]] bool stop_already_reported(const std::string& message);
 
 /// run_monte_carlo over every rank (called on rank 0 by run_monte_carlo).
 /// @throws std::runtime_error when a rank fails or the job is stopped.
