@@ -27,7 +27,11 @@ std::string q(double si, double factor, const char* unit) {
 }
 
 std::string v3(const Eigen::Vector3d& v, double factor, const char* unit) {
-  return "[" + q(v(0), factor, unit) + ", " + q(v(1), factor, unit) + ", " + q(v(2), factor, unit) + "]";
+  // Appended, not `"[" + q(...)`: GCC 12's -Wrestrict false positive on
+  // operator+(const char*, std::string&&) (see tests/app/test_engine.cpp).
+  std::string s = "[";
+  s += q(v(0), factor, unit) + ", " + q(v(1), factor, unit) + ", " + q(v(2), factor, unit) + "]";
+  return s;
 }
 
 std::string m3(const Eigen::Matrix3d& m, double factor, const char* unit) {
