@@ -13,13 +13,19 @@
 
 using namespace navmc::nav;
 
+// A body at rest at 45 N 7 E, 300 m, slightly tilted.
+static NavState at_rest() {
+  NavState s;
+  s.r_eb_e = geodetic_to_ecef({45 * units::deg, 7 * units::deg, 300.0});
+  s.C_b_e = C_e_n(45 * units::deg, 7 * units::deg).transpose() * euler_to_dcm(Vector3d(0.02, -0.01, 0.7));
+  return s;
+}
+
 TEST(Mechanization, StationaryBodyStaysPutForAnHour) {
   // At rest in ECEF, the body senses f_ib_b = -C_e_b g_b_e and w_ib_b = C_e_b w_ie_e.
   const double dt = 0.01;
   const std::int64_t n = std::llround(3600.0 / dt);
-  NavState s;
-  s.r_eb_e = geodetic_to_ecef({45 * units::deg, 7 * units::deg, 300.0});
-  s.C_b_e = C_e_n(45 * units::deg, 7 * units::deg).transpose() * euler_to_dcm(Vector3d(0.02, -0.01, 0.7));
+  NavState s = at_rest();
   const NavState s0 = s;
   ImuIncrement inc;
   inc.dtheta_ib_b = s0.C_b_e.transpose() * omega_ie_e() * dt;
@@ -39,9 +45,7 @@ TEST(Mechanization, StationaryBodyStaysPutForAnHour) {
 TEST(Mechanization, OrthonormalizingEvery16StepsKeepsTheDcmOrthonormal) {
   const double dt = 0.01;
   const std::int64_t n = std::llround(3600.0 / dt);
-  NavState s0;
-  s0.r_eb_e = geodetic_to_ecef({45 * units::deg, 7 * units::deg, 300.0});
-  s0.C_b_e = C_e_n(45 * units::deg, 7 * units::deg).transpose() * euler_to_dcm(Vector3d(0.02, -0.01, 0.7));
+  const NavState s0 = at_rest();
   auto run = [&](int interval, double& worst) {
     NavState s = s0;
     worst = 0.0;
