@@ -250,13 +250,23 @@ void Rng::fill_normal(double* out, int n) {
   // buffer go through the ziggurat's fast path until one falls outside its
   // layer's core; that word (and any further words it needs) goes to
   // normal_slow, exactly as normal() would, so the draws are the same bits.
+  // (The fast path is normal()'s, written out here: a shared helper with an
+  // out-parameter cost 48 instructions per trial-epoch, 2%, in callgrind.)
+  using namespace detail;
   int j = 0;
   while (j < n) {
     if (pos_ == kBufferWords) refill();
     const int m = std::min(n - j, kBufferWords - pos_);
     const std::uint64_t* w = buffer_.data() + pos_;
     int t = 0;
-    while (t < m && detail::ziggurat_fast(w[t], out + j + t)) ++t;
+    for (; t < m; ++t) {
+      const std::uint64_t bits = w[t];
+      const int i = static_cast<int>(bits & 0xFF);
+      const double u = static_cast<double>(static_cast<std::int64_t>((bits >> 10) | 1u) -
+                                           (std::int64_t{1} << 53)) * 0x1.0p-53;
+      if (!(std::fabs(u) < kZigK[i])) break;
+      out[j + t] = u * kZigX[i];
+    }
     pos_ += t;
     j += t;
     if (t < m) out[j++] = normal_slow(buffer_[static_cast<std::size_t>(pos_++)]);

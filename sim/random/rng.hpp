@@ -131,25 +131,14 @@ namespace detail {
 #include "sim/random/ziggurat_tables.inc"
 }  // namespace detail
 
-namespace detail {
-/// The ziggurat's fast path for one word: true and *out = the normal when the
-/// word falls inside its layer's core (98.5% of words), else false.
-inline bool ziggurat_fast(std::uint64_t bits, double* out) {
+inline double Rng::normal() {
+  const std::uint64_t bits = next_u64();
   const int i = static_cast<int>(bits & 0xFF);  // layer: low 8 bits
   // signed uniform u in (-1, 1) from the top 53 bits: odd multiples of 2^-53
   const double u = static_cast<double>(static_cast<std::int64_t>((bits >> 10) | 1u) -
                                        (std::int64_t{1} << 53)) * 0x1.0p-53;
   const double au = u < 0.0 ? -u : u;
-  if (!(au < kZigK[i])) return false;
-  *out = u * kZigX[i];
-  return true;
-}
-}  // namespace detail
-
-inline double Rng::normal() {
-  const std::uint64_t bits = next_u64();
-  double x;
-  if (detail::ziggurat_fast(bits, &x)) return x;
+  if (au < detail::kZigK[i]) return u * detail::kZigX[i];  // inside the layer's core: 98.5% of draws
   return normal_slow(bits);
 }
 
