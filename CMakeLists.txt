@@ -7,7 +7,7 @@ endif()
 
 option(NAVMC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(NAVMC_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(NAVMC_MPI "Build navmc with MPI: mpirun -np K navmc run|sweep spreads the trials over K ranks (app/mpi/)" OFF)
+option(NAVMC_MPI "Build navmc with MPI: mpirun -np K navmc run|sweep spreads the trials over K ranks (mpi/)" OFF)
 option(NAVMC_NATIVE "Tune for the build machine (-march=native); off by default so results do not depend on the CPU" OFF)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
@@ -43,9 +43,12 @@ endif()
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/navmc/version.hpp @ONLY)
 
 include(GNUInstallDirs)  # install destinations, used by nav/ and analysis/
+# The rooms, in the order of their arrows (docs/ARCHITECTURE.md).
 add_subdirectory(nav)
-add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(sim)
+add_subdirectory(engine)
+add_subdirectory(mpi)
 add_subdirectory(app)
 
 # Package: `cmake --install` gives lib/, include/navmc/ and lib/cmake/navmc/ with

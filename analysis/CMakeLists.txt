@@ -1,15 +1,21 @@
-# analysis/: what a run means. metrics/ uses nav/core only; io/ is the only HDF5 code.
-add_library(navmc_analysis analysis.cpp)
+# analysis/: what a run means. metrics/ and allan/ use nav/core only (Eigen);
+# io/ is the only HDF5 code, in its .cpp files.
+add_library(navmc_analysis
+  # metrics/: statistics with consistency bounds, the consistency checks
+  metrics/chi_square.cpp
+  metrics/consistency.cpp
+  metrics/ensemble.cpp
+  # allan/: overlapping Allan deviation and theoretical curves
+  allan/allan.cpp
+)
 add_library(navmc::analysis ALIAS navmc_analysis)
 target_include_directories(navmc_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/navmc>)
 target_link_libraries(navmc_analysis PUBLIC navmc::nav PRIVATE $<BUILD_INTERFACE:navmc_options>)
-include(metrics/sources.cmake OPTIONAL)
-include(allan/sources.cmake OPTIONAL)
 
 # Install: the statistics library (metrics/, allan/; Eigen and navmc::nav only)
-# and its headers, exported as navmc::analysis. navmc_io (HDF5) stays internal.
+# and its headers, exported as navmc::analysis. navmc_analysis_io (HDF5) stays internal.
 set_target_properties(navmc_analysis PROPERTIES EXPORT_NAME analysis)
 install(TARGETS navmc_analysis EXPORT navmcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -19,8 +25,11 @@ install(FILES metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hp
   DESTINATION include/navmc/analysis/metrics)
 install(FILES allan/allan.hpp DESTINATION include/navmc/analysis/allan)
 
-add_library(navmc_io analysis.cpp)
-add_library(navmc::io ALIAS navmc_io)
-target_include_directories(navmc_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(navmc_io PUBLIC navmc::analysis hdf5::hdf5 PRIVATE $<BUILD_INTERFACE:navmc_options>)
-include(io/sources.cmake OPTIONAL)
+# analysis/io: result files (RAII wrapper over the HDF5 C API, atomic files, the run layout).
+add_library(navmc_analysis_io
+  io/h5.cpp
+  io/run_file.cpp
+)
+add_library(navmc::analysis_io ALIAS navmc_analysis_io)
+target_include_directories(navmc_analysis_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(navmc_analysis_io PUBLIC navmc::analysis hdf5::hdf5 PRIVATE $<BUILD_INTERFACE:navmc_options>)

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/runner.hpp"
+#include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "nav/core/cpu.hpp"
 #include "navmc/version.hpp"
@@ -288,8 +288,8 @@ int cmd_bench(const BenchCommand& c) {
   std::printf("  machine: %s, %ld cores online; build %s\n", machine.c_str(), cores, build_flavour().c_str());
   std::printf("  scenario: %s (%s), %.0f s at %.0f Hz = %lld trial-epochs per trial; discretization %s\n",
               base.name.c_str(), scenario.c_str(), base.duration, base.imu.rate_hz, static_cast<long long>(steps),
-              base.filter.discretization == nav::Discretization::first_order   ? "first_order"
-              : base.filter.discretization == nav::Discretization::trapezoidal ? "trapezoidal"
+              base.filter.options.discretization == nav::Discretization::first_order   ? "first_order"
+              : base.filter.options.discretization == nav::Discretization::trapezoidal ? "trapezoidal"
                                                                                 : "van_loan");
   std::printf("  truth (shared by all trials): %.0f ns per epoch, generated once\n", truth_ns);
   std::printf("  each point: best of %d runs of %d trials per thread; per core = wall x threads / trial-epochs\n\n",
@@ -319,7 +319,7 @@ int cmd_bench(const BenchCommand& c) {
         std::fprintf(stderr, "navmc: error: %s\n", e.what());
         return kExitBadInput;
       }
-      const int N = nav::state_count(s.filter.states);
+      const int N = nav::state_count(s.filter.options.states);
       std::vector<Timing> per_thread;
       for (int t = 1; t <= c.max_threads; ++t) {
         Timing tm;
@@ -388,8 +388,8 @@ int cmd_bench(const BenchCommand& c) {
         continue;
       }
       std::printf("  %10ld  %14.1f  %10.1f\n", n, m.peak_rss_kb / 1024.0, m.wall);
-      row("peak_rss", "", base.filter.covariance_interval, static_cast<int>(cores), n, m.peak_rss_kb / 1024.0, "MB");
-      row("memory_run_wall", "", base.filter.covariance_interval, static_cast<int>(cores), n, m.wall, "s");
+      row("peak_rss", "", base.filter.options.covariance_interval, static_cast<int>(cores), n, m.peak_rss_kb / 1024.0, "MB");
+      row("memory_run_wall", "", base.filter.options.covariance_interval, static_cast<int>(cores), n, m.wall, "s");
     }
     std::error_code ec;
     fs::remove(tmp, ec);

@@ -13,10 +13,10 @@
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
 #include "app/checks.hpp"
-#include "app/runner.hpp"
+#include "app/run.hpp"
 #include "app/scenario.hpp"
 #ifdef NAVMC_MPI
-#include "app/mpi/distributed.hpp"
+#include "mpi/distributed.hpp"
 #endif
 #include "navmc/version.hpp"
 #include "sim/imu/imu_allan.hpp"
@@ -78,7 +78,7 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
 
 void error_line(std::string msg) {
 #ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0's signal handler may have printed this line already
-  if (mpi::stop_already_reported(msg)) return;
+  if (navmc::mpi::stop_already_reported(msg)) return;
 #endif
   while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
   for (char& ch : msg)

@@ -132,7 +132,7 @@ const char* name_of(nav::Discretization d) {
                                                : (d == nav::Discretization::trapezoidal ? "trapezoidal" : "van_loan");
 }
 const char* name_of(nav::GravityGradient g) { return g == nav::GravityGradient::full ? "full" : "radial"; }
-const char* name_of(FilterBiasModel b) { return b == FilterBiasModel::random_walk ? "random_walk" : "gauss_markov"; }
+const char* name_of(nav::BiasModel b) { return b == nav::BiasModel::random_walk ? "random_walk" : "gauss_markov"; }
 
 }  // namespace
 
@@ -160,12 +160,12 @@ std::string describe_effective(const Scenario& s) {
   initial(os, "  ", s.initial_errors);
   const FilterSpec& f = s.filter;
   os << "filter:\n"
-     << "  architecture: " << name_of(f.architecture) << "\n"
-     << "  states: " << name_of(f.states) << "  # " << nav::state_count(f.states) << " states\n"
-     << "  discretization: " << name_of(f.discretization) << "\n"
-     << "  gravity_gradient: " << name_of(f.gravity_gradient) << "\n"
+     << "  architecture: " << name_of(f.options.architecture) << "\n"
+     << "  states: " << name_of(f.options.states) << "  # " << nav::state_count(f.options.states) << " states\n"
+     << "  discretization: " << name_of(f.options.discretization) << "\n"
+     << "  gravity_gradient: " << name_of(f.options.gravity_gradient) << "\n"
      << "  bias_model: " << name_of(f.bias_model) << "\n"
-     << "  covariance_interval: " << f.covariance_interval << "\n"
+     << "  covariance_interval: " << f.options.covariance_interval << "\n"
      << "  use_velocity: " << yes(f.use_velocity) << "\n"
      << (f.gate_probability > 0.0 ? "  gate: {probability: " + q(f.gate_probability, 1.0, "") + "}\n"
                                   : std::string("  # gate: off (no innovation gate)\n"))

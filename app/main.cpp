@@ -6,10 +6,12 @@
 
 #include "app/bench.hpp"
 #include "app/commands.hpp"
+#include "app/run.hpp"
+#include "app/scenario.hpp"
 #include "app/sweep.hpp"
 #include "navmc/version.hpp"
 #ifdef NAVMC_MPI  // MPI hook (issue 11), -DNAVMC_MPI=ON only
-#include "app/mpi/distributed.hpp"
+#include "mpi/distributed.hpp"
 #endif
 
 using namespace navmc::app;
@@ -122,6 +124,9 @@ int navmc_main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   install_signal_handlers();
+#ifdef NAVMC_MPI  // under mpirun with several ranks, rank 0's runs spread their trials over the ranks
+  set_scheduler(navmc::mpi::scheduler());
+#endif
   if (trials >= 0) run.trials = trials;
   if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
   if (*run_cmd) return cmd_run(run);
@@ -140,8 +145,18 @@ int navmc_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0 runs the command, the other ranks serve its trials
-  return navmc::app::mpi::run_process(argc, argv, navmc_main);
+#ifdef NAVMC_MPI  // MPI (issue 11): rank 0 runs the command, the other ranks serve its trials
+  navmc::mpi::ProcessHooks hooks;
+  hooks.command_main = navmc_main;
+  hooks.stop = &navmc::app::stop_flag();
+  hooks.install_signal_handlers = navmc::app::install_signal_handlers;
+  hooks.load_scenario = [](const std::string& yaml, const std::string& source) {
+    return navmc::app::scenario_from_tree(navmc::app::parse_yaml_text(yaml, source), source);
+  };
+  hooks.exit_ok = navmc::app::kExitOk;
+  hooks.exit_runtime = navmc::app::kExitRuntime;
+  hooks.exit_interrupted = navmc::app::kExitInterrupted;
+  return navmc::mpi::run_process(argc, argv, hooks);
 #else
   return navmc_main(argc, argv);
 #endif

@@ -150,10 +150,6 @@ std::vector<std::string> preset_search_path(const std::string& scenario_file) {
   return d;
 }
 
-std::int64_t Scenario::imu_steps() const { return std::llround(duration * imu.rate_hz); }
-std::int64_t Scenario::steps_per_output() const { return std::llround(imu.rate_hz / output.rate_hz); }
-std::int64_t Scenario::steps_per_gnss() const { return std::llround(imu.rate_hz / gnss.rate_hz); }
-
 TreePtr load_scenario_tree(const std::string& path, const std::vector<std::string>& set_overrides) {
   if (!fs::exists(path)) throw ConfigError(path + ": scenario file does not exist");
   TreePtr t = load_with_includes(path, 0);
@@ -211,8 +207,8 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
 
   Scenario s;
   s.source_file = source_file;
-  s.resolved_tree = merged;
   s.resolved_yaml = to_yaml(*merged);
+  if (const TreePtr t = child(*merged, "trajectory")) s.trajectory_yaml = to_yaml(*t);
   const Node root(merged, "");
   root.check_keys({"name", "duration", "trials", "seed", "trajectory", "imu", "gnss", "initial_errors", "filter",
                    "output", "sweep", "checks", "description"});
@@ -260,29 +256,30 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "covariance_interval",
                 "use_velocity", "gate", "model"});
   FilterSpec& fs_ = s.filter;
+  nav::FilterOptions& fo = fs_.options;
   if (auto a = f.get("architecture"))
-    fs_.architecture =
+    fo.architecture =
         a->choice({"closed_loop", "open_loop"}) == "closed_loop" ? nav::Architecture::closed_loop : nav::Architecture::open_loop;
   if (auto st = f.get("states")) {
     const std::string v = st->choice({"biases", "scale_factors", "cross_couplings"});
-    fs_.states = v == "biases" ? nav::StateSet::biases
+    fo.states = v == "biases" ? nav::StateSet::biases
                                : (v == "scale_factors" ? nav::StateSet::scale_factors : nav::StateSet::cross_couplings);
   }
   if (auto d = f.get("discretization")) {
     const std::string v = d->choice({"first_order", "trapezoidal", "van_loan"});
-    fs_.discretization = v == "first_order" ? nav::Discretization::first_order
+    fo.discretization = v == "first_order" ? nav::Discretization::first_order
                                             : (v == "trapezoidal" ? nav::Discretization::trapezoidal
                                                                   : nav::Discretization::van_loan);
   }
   if (auto g = f.get("gravity_gradient"))
-    fs_.gravity_gradient = g->choice({"full", "radial"}) == "full" ? nav::GravityGradient::full : nav::GravityGradient::radial;
+    fo.gravity_gradient = g->choice({"full", "radial"}) == "full" ? nav::GravityGradient::full : nav::GravityGradient::radial;
   if (auto b = f.get("bias_model"))
     fs_.bias_model =
-        b->choice({"random_walk", "gauss_markov"}) == "random_walk" ? FilterBiasModel::random_walk : FilterBiasModel::gauss_markov;
+        b->choice({"random_walk", "gauss_markov"}) == "random_walk" ? nav::BiasModel::random_walk : nav::BiasModel::gauss_markov;
   if (auto c = f.get("covariance_interval")) {
     const std::int64_t k = c->integer();
     if (k < 1 || k > 1000) c->fail("covariance_interval must be between 1 and 1000 IMU steps");
-    fs_.covariance_interval = static_cast<int>(k);
+    fo.covariance_interval = static_cast<int>(k);
   }
   if (auto u = f.get("use_velocity")) fs_.use_velocity = u->boolean();
   if (auto g = f.get("gate")) {
@@ -301,7 +298,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   // A single first-order Gauss-Markov state decays to zero mean: it cannot
   // carry a constant turn-on bias, and a filter that models one so is
   // overconfident (measured: mean NIS 35 with tactical-grade turn-on biases).
-  if (fs_.bias_model == FilterBiasModel::gauss_markov) {
+  if (fs_.bias_model == nav::BiasModel::gauss_markov) {
     for (const sim::SensorSpec* t : std::initializer_list<const sim::SensorSpec*>{&fs_.model_imu.accel, &fs_.model_imu.gyro})
       if ((t->bias.sigma.array() != 0.0).any() || (t->bias.value.array() != 0.0).any())
         f["bias_model"].fail(std::string("gauss_markov cannot model the turn-on bias of filter.model.imu.") +
@@ -315,16 +312,6 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   return s;
 }
 
-std::string truth_key(const Scenario& s) {
-  std::string k;
-  for (const auto& [key, v] : s.resolved_tree->entries)
-    if (key == "trajectory") k = to_yaml(*v);
-  char buf[80];
-  std::snprintf(buf, sizeof buf, "|%.17g|%.17g", s.imu.rate_hz, s.duration);
-  k += buf;  // (not `k + buf`: GCC 12 warns falsely, -Wrestrict, on that form)
-  return k;
-}
-
 std::string describe(const Scenario& s) {
   std::ostringstream os;
   os << "# navmc resolved scenario: " << s.source_file << "\n"
@@ -332,7 +319,7 @@ std::string describe(const Scenario& s) {
      << format_si(s.imu.rate_hz, dims::frequency) << ", " << s.trials << " trials, seed " << s.seed << "\n"
      << "# statistics every " << s.steps_per_output() << " IMU steps";
   if (s.gnss.enabled) os << ", GNSS every " << s.steps_per_gnss() << " IMU steps";
-  os << "\n# filter: " << nav::state_count(s.filter.states) << " states\n"
+  os << "\n# filter: " << nav::state_count(s.filter.options.states) << " states\n"
      << "# values below are as written (units as given); SI inside\n"
      << s.resolved_yaml;
   if (!s.resolved_yaml.empty() && s.resolved_yaml.back() != '\n') os << "\n";

@@ -31,7 +31,7 @@
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
 #include "app/commands.hpp"
-#include "app/runner.hpp"
+#include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "app/sweep_definition.hpp"
 #include "app/sweep_table.hpp"

@@ -4,7 +4,10 @@ add_library(navmc_nav
   core/rotation.cpp
   core/earth.cpp
   ins/mechanization.cpp
-  # NAV-FILTER-SOURCES (error-state model, GNSS measurement models, filter)
+  ins/error_state.cpp
+  ins/error_model.cpp
+  gnss/loosely_coupled.cpp
+  filter/ins_gnss_filter.cpp
 )
 add_library(navmc::nav ALIAS navmc_nav)
 target_include_directories(navmc_nav PUBLIC
@@ -12,7 +15,6 @@ target_include_directories(navmc_nav PUBLIC
   $<INSTALL_INTERFACE:include/navmc>)
 target_link_libraries(navmc_nav PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:navmc_options>)
 target_compile_features(navmc_nav PUBLIC cxx_std_20)
-include(filter/sources.cmake OPTIONAL)
 
 # Install: the library and its headers, exported as navmc::nav (see the
 # top-level CMakeLists.txt for the package files). Headers keep their

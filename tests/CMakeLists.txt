@@ -1,7 +1,10 @@
+# The GoogleTest suites, one per room, mirroring the tree, plus the tests of
+# the real binary (scripts). Every source is listed: a missing file is a
+# configure error, never a silently dropped test.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# navmc_test(NAME src... LIBS lib...) : one GoogleTest executable, discovered by ctest.
+# navmc_test(NAME SOURCES src... LIBS lib...) : one GoogleTest executable, discovered by ctest.
 function(navmc_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -13,10 +16,75 @@ function(navmc_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
+# ---- nav/: the estimator
 navmc_test(test_nav_core SOURCES nav/test_rotation.cpp nav/test_earth.cpp nav/test_mechanization.cpp LIBS navmc::nav)
-include(nav/filter.cmake OPTIONAL)
-include(sim/trajectory.cmake OPTIONAL)
-include(sim/sensors.cmake OPTIONAL)
-include(analysis/analysis.cmake OPTIONAL)
-include(app/app.cmake OPTIONAL)
-include(reliability/reliability.cmake OPTIONAL)
+# The navigation filter layer (nav/ins error model, nav/gnss, nav/filter).
+navmc_test(test_nav_filter
+  SOURCES nav/test_error_model.cpp nav/test_kalman.cpp nav/test_filter.cpp nav/test_fast_paths.cpp
+  LIBS navmc::nav)
+
+# ---- sim/: truth and sensors
+# Random streams, IMU error model, GNSS receiver, Allan variance.
+navmc_test(test_sensors
+  SOURCES sim/test_random.cpp sim/test_imu.cpp sim/test_gnss.cpp sim/test_allan.cpp
+  LIBS navmc::sim navmc::analysis OpenMP::OpenMP_CXX)
+# Truth generator: physics tests.
+navmc_test(test_trajectory SOURCES sim/test_trajectory.cpp sim/test_trajectory_roundtrip.cpp sim/test_trajectory_profile.cpp
+  LIBS navmc::sim)
+
+# ---- analysis/: statistics, HDF5 layout, plotting script
+navmc_test(test_analysis
+  SOURCES analysis/test_chi_square.cpp analysis/test_ensemble.cpp analysis/test_h5.cpp analysis/test_plot.cpp
+  LIBS navmc::analysis navmc::analysis_io)
+# The user-facing example links navmc::analysis alone: the consistency API needs
+# nothing else from navmc.
+navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cpp LIBS navmc::analysis)
+
+# ---- engine/: beliefs, trials, the ensemble against theory
+navmc_test(test_engine SOURCES engine/test_beliefs.cpp engine/test_engine.cpp LIBS navmc::cli)
+
+# ---- mpi/: the record codec and scenario round trip of the MPI build, in every build
+navmc_test(test_record_codec SOURCES mpi/test_record_codec.cpp LIBS navmc::cli navmc_record_codec)
+
+# ---- app/: the configuration language and the command line
+navmc_test(test_config SOURCES app/test_config.cpp LIBS navmc::config)
+# The scenario's imu: and gnss: blocks and the preset files; its `trajectory:` block.
+navmc_test(test_sensors_config SOURCES app/test_sensors_config.cpp LIBS navmc::config)
+navmc_test(test_trajectory_config SOURCES app/test_trajectory_config.cpp LIBS navmc::config)
+navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::cli)
+navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::cli)
+# Consistency gate: parsing and evaluation, then the real binary.
+navmc_test(test_checks SOURCES app/test_checks.cpp LIBS navmc::cli)
+add_test(NAME check_gate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/check_gate.sh $<TARGET_FILE:navmc>
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/checks)
+set_tests_properties(check_gate PROPERTIES TIMEOUT 300)
+add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenarios.sh $<TARGET_FILE:navmc>
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/bad)
+set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)
+# The installed package: cmake --install into a temporary prefix, then a project
+# outside the tree (tests/install/consumer) does find_package(navmc).
+add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
+  -DNAVMC_BUILD_DIR=${PROJECT_BINARY_DIR} -DNAVMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_package -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+  -DEigen3_DIR=${Eigen3_DIR} -DBUILD_TYPE=$<CONFIG> -DSANITIZE=${NAVMC_SANITIZE}
+  -P ${PROJECT_SOURCE_DIR}/tests/install/install_test.cmake)
+set_tests_properties(install_package PROPERTIES TIMEOUT 300)
+
+# ---- reliability: navmc as a process under interrupts, write failures and
+# divergence; the fuzz target's regressions replayed in every build.
+navmc_test(test_reliability SOURCES reliability/test_reliability.cpp LIBS navmc::analysis_io)
+target_compile_definitions(test_reliability PRIVATE NAVMC_BINARY="$<TARGET_FILE:navmc>")
+add_dependencies(test_reliability navmc)
+# The fuzz target without libFuzzer: replays every regression, the seeds, the
+# malformed scenarios and the shipped scenarios (ASan + UBSan in the sanitizer build).
+add_executable(fuzz_replay fuzz/fuzz_scenario.cpp fuzz/replay_main.cpp)
+target_link_libraries(fuzz_replay PRIVATE navmc::cli navmc_options)
+target_compile_definitions(fuzz_replay PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME fuzz_replay COMMAND fuzz_replay
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/bad ${CMAKE_CURRENT_SOURCE_DIR}/reliability ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(fuzz_replay PROPERTIES TIMEOUT 300)
+# The same regressions through the command line: `navmc check` exits 0 or 2, never crashes.
+add_test(NAME fuzz_regressions_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_regressions.sh
+  $<TARGET_FILE:navmc> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set_tests_properties(fuzz_regressions_check PROPERTIES TIMEOUT 300)

@@ -42,13 +42,20 @@ enum class Architecture {
   open_loop,    // INS uncorrected, output = INS - estimated error (seed 17-21)
 };
 
-/// The filter's configuration: its beliefs and its numerical choices. SI.
-struct FilterConfig {
+/// The filter's structure and numerical choices (no beliefs): what a scenario's
+/// `filter:` block sets besides its models. The defaults here are the exact
+/// path (first-order Phi/Q per IMU step); a scenario's defaults are its own
+/// (engine/scenario.hpp, kScenarioFilterOptions).
+struct FilterOptions {
   Architecture architecture = Architecture::closed_loop;
   StateSet states = StateSet::biases;                           // must match N of InsGnssFilter<N>
   Discretization discretization = Discretization::first_order;  // Phi and Q of each covariance block
   GravityGradient gravity_gradient = GravityGradient::full;     // F23 model
   int covariance_interval = 1;  // propagate P every k IMU steps, F averaged over the block [-] (>= 1)
+};
+
+/// The filter's configuration: its numerical choices and its beliefs. SI.
+struct FilterConfig : FilterOptions {
   ImuNoiseModel imu;            // noise and sensor-error dynamics the filter believes
   Vector3d lever_arm_b = Vector3d::Zero();  // l_ba_b, IMU to GNSS antenna in body axes [m]
   double gate_threshold = 0.0;  // NIS threshold, 0 = off; the caller computes it from a chi-square quantile [-]

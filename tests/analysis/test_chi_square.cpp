@@ -156,7 +156,7 @@ TEST(ChiSquare, LargeIntervalIsFast) {
   for (int i = 0; i < 100; ++i) b = anees_interval(1000, 33);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(ms, 1000.0);
+  EXPECT_LT(ms, 10000.0);  // wall clock: wide, for the sanitizer build on a busy machine
   // Normal approximation: 33 +- 1.96 sqrt(2 * 33 / 1000) = [32.50, 33.50].
   EXPECT_NEAR(b.lower, 33 - 1.96 * std::sqrt(0.066), 0.01);
   EXPECT_NEAR(b.upper, 33 + 1.96 * std::sqrt(0.066), 0.01);

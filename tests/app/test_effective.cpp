@@ -96,10 +96,10 @@ TEST_P(EffectiveValues, ReloadGivesTheSameScenario) {
   expect_same_gnss(s1.filter.model_gnss, s2.filter.model_gnss, "filter.model.gnss");
   expect_same_initial(s1.initial_errors, s2.initial_errors, "initial_errors");
   expect_same_initial(s1.filter.model_initial, s2.filter.model_initial, "filter.model.initial_errors");
-  EXPECT_EQ(s1.filter.architecture, s2.filter.architecture);
-  EXPECT_EQ(s1.filter.states, s2.filter.states);
-  EXPECT_EQ(s1.filter.discretization, s2.filter.discretization);
-  EXPECT_EQ(s1.filter.covariance_interval, s2.filter.covariance_interval);
+  EXPECT_EQ(s1.filter.options.architecture, s2.filter.options.architecture);
+  EXPECT_EQ(s1.filter.options.states, s2.filter.options.states);
+  EXPECT_EQ(s1.filter.options.discretization, s2.filter.options.discretization);
+  EXPECT_EQ(s1.filter.options.covariance_interval, s2.filter.options.covariance_interval);
   EXPECT_EQ(s1.filter.use_velocity, s2.filter.use_velocity);
   EXPECT_DOUBLE_EQ(s1.output.rate_hz, s2.output.rate_hz);
   EXPECT_EQ(s1.output.per_trial, s2.output.per_trial);

@@ -9,7 +9,7 @@ endif()
 target_compile_options(navmc_options INTERFACE -fsanitize=fuzzer-no-link)
 
 add_executable(fuzz_scenario fuzz_scenario.cpp)
-target_link_libraries(fuzz_scenario PRIVATE navmc::runner navmc_options)
+target_link_libraries(fuzz_scenario PRIVATE navmc::cli navmc_options)
 target_compile_definitions(fuzz_scenario PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 set_target_properties(fuzz_scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

@@ -328,7 +328,10 @@ TEST(AllanImu, ThreeHoursAt100HzRunsInSeconds) {
               static_cast<long long>(r.samples), r.tau.size(), s, wall);
   EXPECT_EQ(r.samples, 1080000);
   EXPECT_EQ(r.tau.size(), 20u);  // m = 1 ... 2^19 (2^19 <= (n - 1) / 2 < 2^20)
-  EXPECT_LT(s, 10.0);
+  // Processor time, not wall: a guard against a pathological slowdown (about
+  // 0.3 s in Release), wide enough for ASan + UBSan; the speed itself is
+  // reported by `navmc bench`, not asserted here.
+  EXPECT_LT(s, 60.0);
   // Same seed and trial, same numbers; another trial, other numbers.
   const AllanResult again = simulate_allan(spec, 600.0, 1, 3), other = simulate_allan(spec, 600.0, 1, 4);
   EXPECT_EQ(again.gyro_adev, simulate_allan(spec, 600.0, 1, 3).gyro_adev);

@@ -1,11 +1,11 @@
-#include "app/mpi/record_codec.hpp"
+#include "mpi/record_codec.hpp"
 
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
-namespace navmc::app::mpi {
+namespace navmc::mpi {
 namespace {
 
 // Header: magic, trial, status, diverged_epoch, nis_count, rejected_updates, saturated_samples.
@@ -115,4 +115,4 @@ void decode_record(const std::byte* in, const analysis::EnsembleLayout& layout, 
   r.words(rec.nis_time.data(), rec.nis_time.size());
 }
 
-}  // namespace navmc::app::mpi
+}  // namespace navmc::mpi

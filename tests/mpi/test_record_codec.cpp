@@ -1,4 +1,4 @@
-// What the MPI build (app/mpi/) relies on, tested in every build: a trial record
+// What the MPI build (mpi/) relies on, tested in every build: a trial record
 // survives encode/decode bit for bit (statistics of decoded records equal those
 // of the originals), and a scenario rebuilt on another rank from its resolved
 // YAML is the same scenario.
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "app/mpi/record_codec.hpp"
-#include "app/runner.hpp"
+#include "mpi/record_codec.hpp"
+#include "engine/trial.hpp"
 #include "app/scenario.hpp"
 #include "sim/trajectory/truth.hpp"
 
@@ -48,19 +48,19 @@ void expect_same(const analysis::TrialRecord& a, const analysis::TrialRecord& b)
 TEST(MpiCodec, RecordsSurviveBitForBit) {
   const app::Scenario s = app::load_scenario(source("tests/mpi/run.yaml"), {"trials=6"});
   const sim::Truth truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
-  const analysis::EnsembleLayout layout = app::make_layout(s);
-  const std::size_t rb = app::mpi::record_bytes(layout);
+  const analysis::EnsembleLayout layout = engine::make_layout(s);
+  const std::size_t rb = mpi::record_bytes(layout);
   analysis::EnsembleAccumulator direct(layout), decoded(layout);
   std::vector<std::byte> buf(rb);
   for (int t = 0; t < 6; ++t) {
     analysis::TrialRecord rec(layout), back;  // `back` unsized: decode sizes it
-    app::run_trial(s, truth, t, rec);
+    engine::run_trial(s, truth, t, rec);
     if (t == 4) {  // the marks a diverged trial carries, and a NaN with a payload
       rec.mark_diverged(7);
       rec.error[0](3, 1) = -std::numeric_limits<double>::quiet_NaN();
     }
-    app::mpi::encode_record(rec, layout, buf.data());
-    app::mpi::decode_record(buf.data(), layout, back);
+    mpi::encode_record(rec, layout, buf.data());
+    mpi::decode_record(buf.data(), layout, back);
     expect_same(rec, back);
     direct.add(rec);
     decoded.add(back);
@@ -75,12 +75,12 @@ TEST(MpiCodec, RecordsSurviveBitForBit) {
 
 TEST(MpiCodec, RejectsMalformedInput) {
   const app::Scenario s = app::load_scenario(source("tests/mpi/run.yaml"));
-  const analysis::EnsembleLayout layout = app::make_layout(s);
-  std::vector<std::byte> buf(app::mpi::record_bytes(layout), std::byte{0});
+  const analysis::EnsembleLayout layout = engine::make_layout(s);
+  std::vector<std::byte> buf(mpi::record_bytes(layout), std::byte{0});
   analysis::TrialRecord rec;
-  EXPECT_THROW(app::mpi::decode_record(buf.data(), layout, rec), std::invalid_argument);
+  EXPECT_THROW(mpi::decode_record(buf.data(), layout, rec), std::invalid_argument);
   analysis::TrialRecord wrong;  // not sized from the layout
-  EXPECT_THROW(app::mpi::encode_record(wrong, layout, buf.data()), std::invalid_argument);
+  EXPECT_THROW(mpi::encode_record(wrong, layout, buf.data()), std::invalid_argument);
 }
 
 // A worker rank rebuilds rank 0's scenario from resolved_yaml and the file path;

@@ -1,5 +1,5 @@
 // A TrialRecord as a flat byte buffer, for moving trials between MPI ranks
-// (app/mpi/distributed.cpp). The layout fixes every size, so a record is
+// (mpi/distributed.cpp). The layout fixes every size, so a record is
 // record_bytes(layout) bytes: a header of integers, then the doubles of every
 // error, variance, NEES and NIS array in layout order, copied bit for bit
 // (NaN payloads included), so a decoded record adds to the statistics exactly
@@ -10,7 +10,7 @@
 
 #include "analysis/metrics/ensemble.hpp"
 
-namespace navmc::app::mpi {
+namespace navmc::mpi {
 
 /// Bytes of one encoded record of this layout.
 [[nodiscard]] std::size_t record_bytes(const analysis::EnsembleLayout& layout);
@@ -23,4 +23,4 @@ void encode_record(const analysis::TrialRecord& rec, const analysis::EnsembleLay
 /// needed). @throws std::invalid_argument on a malformed header.
 void decode_record(const std::byte* in, const analysis::EnsembleLayout& layout, analysis::TrialRecord& rec);
 
-}  // namespace navmc::app::mpi
+}  // namespace navmc::mpi

@@ -1,12 +1,15 @@
 // MPI (issue 11): `mpirun -np K navmc run|sweep ...` spreads the trials over K
 // ranks, each running its trials with OpenMP, with results bitwise identical
-// to one process. Compiled only with -DNAVMC_MPI=ON; no MPI header here, so the
-// hooks in app/main.cpp and app/runner.cpp stay plain C++.
+// to one process. The engine's Scheduler for a job of several ranks: this
+// layer calls the engine (engine/ensemble.hpp: run_block, OrderedReduction),
+// the engine never includes it. Compiled only with -DNAVMC_MPI=ON; no MPI
+// header here, so app/main.cpp's hook stays plain C++.
 //
 // Roles. Rank 0 runs the command as a single process would (loading, checks,
-// files, summary, sweep points, signals); only run_monte_carlo is spread. The
+// files, summary, sweep points, signals); only the ensemble's trials are spread
+// (scheduler(), injected into engine::RunOptions). The
 // other ranks run no command: they serve the runs rank 0 sends them (one job
-// per run_monte_carlo call: the resolved scenario, the trial range, threads).
+// per run of the ensemble: the resolved scenario, the trial range, threads).
 //
 // Work. Trials go out in blocks, on request, in increasing trial order, to
 // whichever rank asks first (rank 0 computes blocks too); a block is 4 trials
@@ -29,28 +32,35 @@
 // OUT.h5.partial for --resume).
 #pragma once
 
+#include <atomic>
 #include <string>
 
-#include "app/runner.hpp"
-#include "app/scenario.hpp"
-#include "sim/trajectory/truth.hpp"
+#include "engine/ensemble.hpp"
+#include "engine/scenario.hpp"
 
-namespace navmc::app::mpi {
+namespace navmc::mpi {
+
+/// What the process needs from the command line, which this layer does not include.
+struct ProcessHooks {
+  int (*command_main)(int, char**) = nullptr;  // rank 0's command line
+  std::atomic<bool>* stop = nullptr;           // the flag SIGINT / SIGTERM set
+  void (*install_signal_handlers)() = nullptr; // the command line's handlers (worker ranks)
+  /// The scenario of a resolved YAML text (the loader of the command line).
+  engine::Scenario (*load_scenario)(const std::string& yaml, const std::string& source_file) = nullptr;
+  int exit_ok = 0, exit_runtime = 3, exit_interrupted = 130;
+};
 
 /// The process with MPI: initializes it, runs command_main on rank 0 and serves
 /// trials on the others, then ends the job (rank 0's status is every rank's).
-int run_process(int argc, char** argv, int (*command_main)(int, char**));
+int run_process(int argc, char** argv, const ProcessHooks& hooks);
 
-/// True on rank 0 of a job with more than one rank: run_monte_carlo then spreads
-/// the trials over the ranks.
-[[nodiscard]] bool distributed();
+/// The scheduler that spreads a run's trials over the ranks: on rank 0 of a
+/// job with more than one rank; nullptr otherwise (the run stays local).
+/// Its run() throws std::runtime_error when a rank fails or the job is stopped.
+[[nodiscard]] const engine::Scheduler* scheduler();
 
 /// True when `message` is the job-stopped error and rank 0's signal handler
 /// has already printed it (error_line then prints no second line).
 [[nodiscard]] bool stop_already_reported(const std::string& message);
 
-/// run_monte_carlo over every rank (called on rank 0 by run_monte_carlo).
-/// @throws std::runtime_error when a rank fails or the job is stopped.
-RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth, const RunOptions& opt);
-
-}  // namespace navmc::app::mpi
+}  // namespace navmc::mpi

@@ -9,7 +9,7 @@
 // Threads: only the main thread of a worker calls MPI; on rank 0 the main
 // thread calls MPI outside a run and one coordinator thread during it, never
 // both at once (MPI_THREAD_SERIALIZED).
-#include "app/mpi/distributed.hpp"
+#include "mpi/distributed.hpp"
 
 #include <mpi.h>
 #include <dirent.h>
@@ -35,12 +35,15 @@
 #include <thread>
 #include <vector>
 
-#include "app/commands.hpp"
-#include "app/mpi/record_codec.hpp"
-#include "app/progress.hpp"
+#include "engine/trial.hpp"
+#include "mpi/record_codec.hpp"
+#include "sim/trajectory/trajectory.hpp"
 
-namespace navmc::app::mpi {
+namespace navmc::mpi {
 namespace {
+
+using engine::Scenario;
+using engine::TrialContext;
 
 enum Tag : int { kJob = 101, kRequest, kAssign, kResult, kError, kQuit };
 
@@ -61,6 +64,9 @@ struct World {
   std::int64_t last_job = 0;
 };
 World g_world;
+ProcessHooks g_hooks;
+
+std::atomic<bool>& stop_flag() { return *g_hooks.stop; }
 
 void check(int rc, const char* what) {
   if (rc == MPI_SUCCESS) return;
@@ -220,18 +226,19 @@ void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>&
   const std::string yaml = in.str(), source = in.str();
   const std::atomic<bool>* stop = &stop_flag();
 
-  const Scenario s = scenario_from_tree(parse_yaml_text(yaml, source), source);
+  const Scenario s = g_hooks.load_scenario(yaml, source);
   if (s.resolved_yaml != yaml)
     throw std::runtime_error("the scenario of rank 0 resolves differently here (another navmc version, or different "
                              "preset files at " + source + "?)");
-  const std::string key = truth_key(s);
+  const std::string key = engine::truth_key(s);
   if (!truth || key != truth_of) {
     truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
     truth_of = key;
   }
-  const analysis::EnsembleLayout layout = make_layout(s);
+  const TrialContext ctx(s, *truth);
+  const analysis::EnsembleLayout& layout = ctx.layout;
   const std::size_t rb = record_bytes(layout);
-  const int threads = threads_asked > 0 ? threads_asked : omp_get_max_threads();
+  const int threads = engine::resolve_threads(threads_asked);
   const std::int64_t block = block_for(threads, rb);
   {
     Out req;
@@ -239,7 +246,11 @@ void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>&
     send(req.bytes(), 0, kRequest);
   }
   std::vector<analysis::TrialRecord> recs(static_cast<std::size_t>(block));
-  for (auto& r : recs) r.resize(layout);
+  std::vector<analysis::TrialRecord*> slots;
+  for (auto& r : recs) {
+    r.resize(layout);
+    slots.push_back(&r);
+  }
   std::vector<std::string> failures(recs.size());
   std::vector<std::byte> result;
   for (;;) {
@@ -252,16 +263,7 @@ void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>&
     const std::int64_t b0 = a.i64(), n = a.i64();
     if (n == 0) return;
     if (n < 0 || n > block) throw std::runtime_error("MPI: bad block length " + std::to_string(n));
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i) {
-      // No exception may escape the parallel region: a failure is recorded per slot.
-      try {
-        failures[static_cast<std::size_t>(i)].clear();
-        run_trial(s, *truth, first + b0 + i, recs[static_cast<std::size_t>(i)], stop);
-      } catch (const std::exception& e) {
-        failures[static_cast<std::size_t>(i)] = e.what();
-      }
-    }
+    engine::run_block(ctx, first + b0, n, slots.data(), failures.data(), threads, stop);
     if (stop->load()) throw WorkerStopped{};
     for (std::int64_t i = 0; i < n; ++i)
       if (!failures[static_cast<std::size_t>(i)].empty())
@@ -284,7 +286,7 @@ int serve() {
   std::string truth_of;
   for (;;) {
     MPI_Status st;
-    if (!wait_message(0, st, &stop_flag())) return kExitInterrupted;
+    if (!wait_message(0, st, &stop_flag())) return g_hooks.exit_interrupted;
     const std::vector<std::byte> msg = receive(st);
     if (st.MPI_TAG == kQuit) {
       In q(msg);
@@ -295,14 +297,14 @@ int serve() {
     try {
       serve_job(msg, truth, truth_of, job);
     } catch (const WorkerStopped&) {
-      return kExitInterrupted;
+      return g_hooks.exit_interrupted;
     } catch (const std::exception& e) {
       Out err;
       err.i64(job).str(e.what());
       try {
         send(err.bytes(), 0, kError);
       } catch (const std::exception&) {
-        return kExitRuntime;  // rank 0 is gone; Open MPI ends the job
+        return g_hooks.exit_runtime;  // rank 0 is gone; Open MPI ends the job
       }
     }
   }
@@ -435,20 +437,23 @@ void coordinate(Shared& sh, std::int64_t job, std::size_t rb, const std::atomic<
   }
 }
 
-}  // namespace
+// Rank 0's side of a run: a coordinator thread does all MPI (requests,
+// results) while this thread computes blocks of its own and adds every record
+// whose turn has come, in trial order.
+class MpiScheduler final : public engine::Scheduler {
+ public:
+  void run(const TrialContext& ctx, int threads_requested, const std::atomic<bool>* stop,
+           engine::OrderedReduction& reduce) const override;
+  [[nodiscard]] std::string where() const override { return " on " + std::to_string(g_world.size) + " ranks"; }
+};
 
-bool stop_already_reported(const std::string& message) { return g_stop_reported != 0 && message == kStopped; }
-
-bool distributed() { return g_world.size > 1 && g_world.rank == 0; }
-
-RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth, const RunOptions& opt) {
-  RunResult out;
-  const analysis::EnsembleLayout layout = make_layout(s);
-  out.stats = std::make_unique<analysis::EnsembleAccumulator>(layout);
-  const std::int64_t first = opt.first_trial;
-  const std::int64_t count = opt.trial_count >= 0 ? opt.trial_count : s.trials;
-  out.trials_requested = count;
-  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+void MpiScheduler::run(const TrialContext& ctx, int threads_requested, const std::atomic<bool>* stop,
+                       engine::OrderedReduction& reduce) const {
+  const Scenario& s = ctx.scenario;
+  const analysis::EnsembleLayout& layout = ctx.layout;
+  const std::int64_t first = reduce.first_trial();
+  const std::int64_t count = reduce.count();
+  const int threads = engine::resolve_threads(threads_requested);
   const std::size_t rb = record_bytes(layout);
   const std::int64_t block = block_for(threads, rb);
   const std::int64_t job = ++g_world.last_job;
@@ -456,7 +461,7 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
   arm_temp_removal();
 
   Out jm;
-  jm.i64(job).i64(first).i64(count).i64(opt.threads).str(s.resolved_yaml).str(s.source_file);
+  jm.i64(job).i64(first).i64(count).i64(threads_requested).str(s.resolved_yaml).str(s.source_file);
   for (int w = 1; w < g_world.size; ++w) send(jm.bytes(), w, kJob);
 
   Shared sh(layout);
@@ -464,7 +469,7 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
   // Memory bound of the reorder buffer: kWindowBytes, but room for 4 blocks per rank.
   sh.window = std::max<std::int64_t>(static_cast<std::int64_t>(kWindowBytes / std::max<std::size_t>(rb, 1)),
                                      4 * block * g_world.size);
-  std::thread coordinator(coordinate, std::ref(sh), job, rb, opt.stop);
+  std::thread coordinator(coordinate, std::ref(sh), job, rb, stop);
   // Joins the coordinator on every way out; abandoning it only when the run fails
   // (on success it ends by itself once every worker has been told "no more").
   struct Joiner {
@@ -481,9 +486,8 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
     }
   } joiner(sh, coordinator);
 
-  Progress progress(count, opt.quiet, opt.progress_label + " on " + std::to_string(g_world.size) + " ranks");
-  const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<analysis::TrialRecord>> mine(static_cast<std::size_t>(block));
+  std::vector<analysis::TrialRecord*> slots(mine.size());
   std::vector<std::string> failures(mine.size());
   bool stopped = false;
   std::string error;
@@ -494,28 +498,19 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
       if (auto it = sh.pending.begin(); it != sh.pending.end() && it->first == sh.next_expected) {
         Slot slot = std::move(it->second);
         sh.pending.erase(it);
-        const std::int64_t i = sh.next_expected;
         lk.unlock();
-        const analysis::TrialRecord& r = *slot.rec;
-        if (!slot.failure.empty()) {
-          error = "trial " + std::to_string(first + i) + ": " + slot.failure;
-          lk.lock();
-          break;
+        engine::OrderedReduction::Outcome outcome = engine::OrderedReduction::Outcome::added;
+        try {
+          outcome = reduce.add(*slot.rec, slot.failure);
+        } catch (const std::exception& e) {  // a trial of rank 0 failed
+          error = e.what();
         }
-        if (r.status == analysis::TrialStatus::diverged && r.diverged_epoch == -2) {
-          stopped = true;  // a trial of rank 0 saw the stop flag
-          lk.lock();
-          break;
-        }
-        if (r.status == analysis::TrialStatus::diverged && !opt.quiet)
-          std::fprintf(stderr, "\nwarning: trial %lld diverged at statistics epoch %d (t = %.1f s); excluded\n",
-                       static_cast<long long>(first + i), r.diverged_epoch,
-                       r.diverged_epoch >= 0 ? layout.time[static_cast<std::size_t>(r.diverged_epoch)] : 0.0);
-        out.stats->add(r);
-        if (opt.on_trial) opt.on_trial(r);
-        ++out.trials_done;
-        progress.update(out.trials_done);
         lk.lock();
+        if (!error.empty()) break;
+        if (outcome == engine::OrderedReduction::Outcome::stopped) {
+          stopped = true;  // a trial of rank 0 saw the stop flag
+          break;
+        }
         sh.pool.push_back(std::move(slot.rec));
         ++sh.next_expected;
         continue;
@@ -524,25 +519,19 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
         error = sh.error;
         break;
       }
-      if (opt.stop && opt.stop->load()) {
+      if (stop && stop->load()) {
         stopped = true;
         break;
       }
       // 2. Otherwise run a block here, or wait for the other ranks.
       std::int64_t b0 = 0, n = 0;
       if (sh.next_block(block, b0, n) && n > 0) {
-        for (std::int64_t i = 0; i < n; ++i) mine[static_cast<std::size_t>(i)] = sh.take();
-        lk.unlock();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
         for (std::int64_t i = 0; i < n; ++i) {
-          // No exception may escape the parallel region: a failure is recorded per slot.
-          try {
-            failures[static_cast<std::size_t>(i)].clear();
-            run_trial(s, truth, first + b0 + i, *mine[static_cast<std::size_t>(i)], opt.stop);
-          } catch (const std::exception& e) {
-            failures[static_cast<std::size_t>(i)] = e.what();
-          }
+          mine[static_cast<std::size_t>(i)] = sh.take();
+          slots[static_cast<std::size_t>(i)] = mine[static_cast<std::size_t>(i)].get();
         }
+        lk.unlock();
+        engine::run_block(ctx, first + b0, n, slots.data(), failures.data(), threads, stop);
         lk.lock();
         for (std::int64_t i = 0; i < n; ++i)
           sh.pending[b0 + i] =
@@ -552,27 +541,28 @@ RunResult run_monte_carlo_distributed(const Scenario& s, const sim::Truth& truth
       sh.cv.wait_for(lk, std::chrono::milliseconds(20));
     }
   }
-  if (!stopped && error.empty() && opt.stop && opt.stop->load()) stopped = true;
+  if (!stopped && error.empty() && stop && stop->load()) stopped = true;
   joiner.join(stopped || !error.empty());
-  if (stopped || !error.empty()) {
-    progress.abort_line();
+  if (stopped || !error.empty())
     throw std::runtime_error(stopped ? std::string(kStopped) : error);  // printed by the handler, if it ran
-  }
   if (!sh.error.empty()) throw std::runtime_error(sh.error);
   g_world.dirty = false;
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.complete = out.trials_done == count;
-  out.summary = analysis::summarize(*out.stats);
-  out.summary.run_time = out.seconds;
-  out.summary.trials_per_second = out.seconds > 0 ? static_cast<double>(out.trials_done) / out.seconds : 0.0;
-  return out;
 }
 
-int run_process(int argc, char** argv, int (*command_main)(int, char**)) {
+const MpiScheduler g_scheduler;
+
+}  // namespace
+
+bool stop_already_reported(const std::string& message) { return g_stop_reported != 0 && message == kStopped; }
+
+const engine::Scheduler* scheduler() { return g_world.size > 1 && g_world.rank == 0 ? &g_scheduler : nullptr; }
+
+int run_process(int argc, char** argv, const ProcessHooks& hooks) {
+  g_hooks = hooks;
   int provided = 0;
   if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
     std::fprintf(stderr, "navmc: error: MPI: MPI_Init_thread failed\n");
-    return kExitRuntime;
+    return g_hooks.exit_runtime;
   }
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
@@ -580,12 +570,12 @@ int run_process(int argc, char** argv, int (*command_main)(int, char**)) {
   if (g_world.size > 1 && provided < MPI_THREAD_SERIALIZED) {
     if (g_world.rank == 0)
       std::fprintf(stderr, "navmc: error: MPI: the library does not provide MPI_THREAD_SERIALIZED\n");
-    MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
-    return kExitRuntime;
+    MPI_Abort(MPI_COMM_WORLD, g_hooks.exit_runtime);
+    return g_hooks.exit_runtime;
   }
-  int status = kExitOk;
+  int status = g_hooks.exit_ok;
   if (g_world.rank == 0) {
-    status = command_main(argc, argv);
+    status = g_hooks.command_main(argc, argv);
     if (g_world.size > 1) {
       if (stop_flag().load()) return status;  // Open MPI is tearing the job down: leave at once
       std::fflush(stdout);
@@ -601,18 +591,18 @@ int run_process(int argc, char** argv, int (*command_main)(int, char**)) {
           send(q.bytes(), w, kQuit);
         } catch (const std::exception& e) {
           std::fprintf(stderr, "navmc: error: %s\n", e.what());
-          MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
-          return kExitRuntime;
+          MPI_Abort(MPI_COMM_WORLD, g_hooks.exit_runtime);
+          return g_hooks.exit_runtime;
         }
       }
     }
   } else {
-    install_signal_handlers();
+    g_hooks.install_signal_handlers();
     try {
       status = serve();
     } catch (const std::exception& e) {  // MPI failed: rank 0 (or Open MPI) ends the job
       std::fprintf(stderr, "navmc: error: rank %d: %s\n", g_world.rank, e.what());
-      return kExitRuntime;
+      return g_hooks.exit_runtime;
     }
     if (stop_flag().load()) return status;
   }
@@ -620,4 +610,4 @@ int run_process(int argc, char** argv, int (*command_main)(int, char**)) {
   return status;
 }
 
-}  // namespace navmc::app::mpi
+}  // namespace navmc::mpi

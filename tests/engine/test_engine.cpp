@@ -12,7 +12,7 @@
 
 #include "analysis/io/h5.hpp"
 #include "app/commands.hpp"
-#include "app/runner.hpp"
+#include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "nav/core/cpu.hpp"
 #include "nav/core/constants.hpp"

@@ -1,0 +1,28 @@
+// A Monte-Carlo run as the command line shows it: engine::run_ensemble on the
+// scheduler main() chose (this process, or MPI ranks), with the progress line
+// and the divergence warnings on stderr unless quiet.
+#pragma once
+
+#include <string>
+
+#include "app/scenario.hpp"
+#include "engine/ensemble.hpp"
+#include "sim/trajectory/truth.hpp"
+
+namespace navmc::app {
+
+using engine::RunResult;
+
+struct RunOptions : engine::RunOptions {
+  bool quiet = false;                    // no progress or warnings on stderr
+  std::string progress_label = "trials";
+};
+
+/// The scheduler of every run of this process (main() sets the MPI one under
+/// mpirun); nullptr: this process.
+void set_scheduler(const engine::Scheduler* scheduler);
+
+/// Runs the trials of the scenario on the shared truth.
+RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt);
+
+}  // namespace navmc::app

@@ -1,0 +1,14 @@
+# engine/: the Monte-Carlo engine. The filter's beliefs, one trial, the
+# ensemble (trial blocks on OpenMP threads reduced in trial order; the
+# scheduler injected: mpi/ spreads the blocks over ranks). Uses nav, sim and
+# analysis (metrics); never the command line, YAML or MPI.
+add_library(navmc_engine
+  scenario.cpp
+  beliefs.cpp
+  trial.cpp
+  ensemble.cpp
+)
+add_library(navmc::engine ALIAS navmc_engine)
+target_include_directories(navmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(navmc_engine PUBLIC navmc::nav navmc::sim navmc::analysis OpenMP::OpenMP_CXX
+  PRIVATE $<BUILD_INTERFACE:navmc_options>)

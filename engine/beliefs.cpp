@@ -1,0 +1,128 @@
+#include "engine/beliefs.hpp"
+
+#include <algorithm>
+
+#include "analysis/metrics/chi_square.hpp"
+#include "nav/ins/error_state.hpp"
+
+namespace navmc::engine {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
+
+Vector3d prior_var(const Vector3d& sigma, const Vector3d& value, double floor) {
+  return (sq(sigma) + sq(value)).cwiseMax(floor);
+}
+
+// Turn-on bias (value + sigma n) plus the in-run Gauss-Markov instability at
+// its steady state: the bias a trial starts with.
+Vector3d bias_var(const sim::SensorSpec& t, double floor) {
+  return (sq(t.bias.sigma) + sq(t.bias.value) + sq(t.bias_instability.sigma)).cwiseMax(floor);
+}
+
+Eigen::Matrix<double, 6, 1> cross_var(const sim::MatrixTerm& t) {
+  Eigen::Matrix<double, 6, 1> v;
+  for (int k = 0; k < 6; ++k) {
+    const int r = nav::offdiag_row[k], c = nav::offdiag_col[k];
+    v(k) = std::max(t.sigma(r, c) * t.sigma(r, c) + t.value(r, c) * t.value(r, c), prior_floor::scale);
+  }
+  return v;
+}
+
+// One sensor's bias-state model. Gauss-Markov: a first-order state with the
+// configured correlation time whose steady sigma covers the in-run
+// instability (the turn-on part enters P0). Random walk: the bias random walk
+// plus the Gauss-Markov instability approximated by its driving PSD
+// 2 sigma^2 / tau.
+void bias_model(const sim::SensorSpec& t, bool gauss_markov, nav::BiasModel& model, Vector3d& psd, double& tau,
+                Vector3d& gm_sigma) {
+  if (gauss_markov && t.bias_instability.correlation_time > 0.0) {
+    model = nav::BiasModel::gauss_markov;
+    tau = t.bias_instability.correlation_time;
+    gm_sigma = t.bias_instability.sigma;
+    psd = sq(t.random_walk);
+  } else {
+    model = nav::BiasModel::random_walk;
+    psd = sq(t.random_walk);
+    if (t.bias_instability.correlation_time > 0.0)
+      psd += 2.0 * sq(t.bias_instability.sigma) / t.bias_instability.correlation_time;
+  }
+}
+
+}  // namespace
+
+nav::ImuNoiseModel imu_noise_model(const FilterSpec& f) {
+  const sim::ImuSpec& m = f.model_imu;
+  nav::ImuNoiseModel n;
+  n.accel_noise = m.accel.noise;
+  n.gyro_noise = m.gyro.noise;
+  const bool gm = f.bias_model == nav::BiasModel::gauss_markov;
+  bias_model(m.accel, gm, n.accel_bias_model, n.accel_bias_psd, n.accel_bias_tau, n.accel_bias_gm_sigma);
+  bias_model(m.gyro, gm, n.gyro_bias_model, n.gyro_bias_psd, n.gyro_bias_tau, n.gyro_bias_gm_sigma);
+  return n;
+}
+
+FilterBeliefs make_beliefs(const Scenario& s) {
+  const FilterSpec& f = s.filter;
+  FilterBeliefs b;
+  static_cast<nav::FilterOptions&>(b.config) = f.options;
+  b.config.imu = imu_noise_model(f);
+  b.config.lever_arm_b = f.model_gnss.lever_arm_b;
+  b.fuse_velocity = f.use_velocity && s.gnss.velocity;
+  b.measurement_dim = b.fuse_velocity ? 6 : 3;
+  // The gate's dof is that of the innovation it tests.
+  b.config.gate_threshold = f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, b.measurement_dim) : 0.0;
+
+  const InitialErrorSpec& ie = f.model_initial;
+  const sim::ImuSpec& m = f.model_imu;
+  PriorVariances& p = b.prior;
+  p.attitude_ned = prior_var(ie.attitude_sigma, ie.attitude_value, prior_floor::attitude);
+  p.velocity_ned = prior_var(ie.velocity_sigma, ie.velocity_value, prior_floor::velocity);
+  p.position_ned = prior_var(ie.position_sigma, ie.position_value, prior_floor::position);
+  p.accel_bias = bias_var(m.accel, prior_floor::accel);
+  p.gyro_bias = bias_var(m.gyro, prior_floor::gyro);
+  p.accel_scale = prior_var(m.accel.scale_factor.sigma, m.accel.scale_factor.value, prior_floor::scale);
+  p.gyro_scale = prior_var(m.gyro.scale_factor.sigma, m.gyro.scale_factor.value, prior_floor::scale);
+  p.accel_cross = cross_var(m.accel.cross_coupling);
+  p.gyro_cross = cross_var(m.gyro.cross_coupling);
+
+  // The receiver's white noise and its correlated error, which the filter
+  // (having no state for it) treats as white.
+  const sim::GnssSpec& g = f.model_gnss;
+  b.gnss_position_var_ned = sq(g.position_noise) + sq(g.correlated_position_error.sigma);
+  b.gnss_velocity_var_ned = sq(g.velocity_noise);
+  return b;
+}
+
+Matrix3d ned_to_ecef_covariance(const Matrix3d& C_e_n, const Vector3d& var_ned) {
+  return C_e_n.transpose() * var_ned.asDiagonal() * C_e_n;
+}
+
+template <int N>
+Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Matrix3d& C_e_n) {
+  using Cov = Eigen::Matrix<double, N, N>;
+  Cov P = Cov::Zero();
+  P.template block<3, 3>(nav::ix::att, nav::ix::att) = ned_to_ecef_covariance(C_e_n, prior.attitude_ned);
+  P.template block<3, 3>(nav::ix::vel, nav::ix::vel) = ned_to_ecef_covariance(C_e_n, prior.velocity_ned);
+  P.template block<3, 3>(nav::ix::pos, nav::ix::pos) = ned_to_ecef_covariance(C_e_n, prior.position_ned);
+  P.template block<3, 3>(nav::ix::ba, nav::ix::ba) = prior.accel_bias.asDiagonal();
+  P.template block<3, 3>(nav::ix::bg, nav::ix::bg) = prior.gyro_bias.asDiagonal();
+  if constexpr (N >= 21) {
+    P.template block<3, 3>(nav::ix::sa, nav::ix::sa) = prior.accel_scale.asDiagonal();
+    P.template block<3, 3>(nav::ix::sg, nav::ix::sg) = prior.gyro_scale.asDiagonal();
+  }
+  if constexpr (N >= 33) {
+    P.template block<6, 6>(nav::ix::ma, nav::ix::ma) = prior.accel_cross.asDiagonal();
+    P.template block<6, 6>(nav::ix::mg, nav::ix::mg) = prior.gyro_cross.asDiagonal();
+  }
+  return P;
+}
+
+template Eigen::Matrix<double, 15, 15> initial_covariance<15>(const PriorVariances&, const Matrix3d&);
+template Eigen::Matrix<double, 21, 21> initial_covariance<21>(const PriorVariances&, const Matrix3d&);
+template Eigen::Matrix<double, 33, 33> initial_covariance<33>(const PriorVariances&, const Matrix3d&);
+
+}  // namespace navmc::engine

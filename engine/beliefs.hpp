@@ -1,0 +1,70 @@
+// The filter's beliefs: one pure function from the scenario's filter model
+// (filter.model.imu, .gnss, .initial_errors, filter.bias_model, filter.gate)
+// to what nav/ needs: the filter configuration (noise model, lever arm, gate
+// threshold), the prior variances of P0, and the GNSS measurement noise R.
+// No truth and no random draws: tests compute the same numbers by hand
+// (tests/engine/test_beliefs.cpp).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "engine/scenario.hpp"
+#include "nav/filter/ins_gnss_filter.hpp"
+
+namespace navmc::engine {
+
+/// Minimum prior variances, so that P0 stays invertible when a scenario has an
+/// exact initial state or an ideal IMU (NEES needs P^-1). Far below any real error.
+namespace prior_floor {
+constexpr double attitude = 1e-18;  // [rad^2]     (1 nrad)
+constexpr double velocity = 1e-12;  // [m^2/s^2]   (1 um/s)
+constexpr double position = 1e-6;   // [m^2]       (1 mm)
+constexpr double accel = 1e-16;     // [m^2/s^4]   (1e-8 m/s^2 ~ 1 ng)
+constexpr double gyro = 1e-22;      // [rad^2/s^2] (1e-11 rad/s)
+constexpr double scale = 1e-16;     // [-]         (1e-8)
+}  // namespace prior_floor
+
+/// Diagonal of P0 by state block. Navigation errors in local NED at the
+/// initial position (rotated to ECEF by initial_covariance), sensor errors in
+/// body axes. A term the trials draw as value + sigma n is, to a filter that
+/// does not know the value, zero-mean with variance sigma^2 + value^2.
+struct PriorVariances {
+  Eigen::Vector3d attitude_ned = Eigen::Vector3d::Zero();  // [rad^2]
+  Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  // [m^2/s^2]
+  Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  // [m^2]
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();    // turn-on + in-run [m^2/s^4]
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();     // [rad^2/s^2]
+  Eigen::Vector3d accel_scale = Eigen::Vector3d::Zero();   // [-]
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();    // [-]
+  Eigen::Matrix<double, 6, 1> accel_cross = Eigen::Matrix<double, 6, 1>::Zero();  // offdiag order of nav::ix [-]
+  Eigen::Matrix<double, 6, 1> gyro_cross = Eigen::Matrix<double, 6, 1>::Zero();   // [-]
+};
+
+struct FilterBeliefs {
+  nav::FilterConfig config;  // options, ImuNoiseModel, lever arm, gate threshold
+  PriorVariances prior;
+  Eigen::Vector3d gnss_position_var_ned = Eigen::Vector3d::Zero();  // R of a position fix, NED [m^2]
+  Eigen::Vector3d gnss_velocity_var_ned = Eigen::Vector3d::Zero();  // R of a velocity fix, NED [m^2/s^2]
+  bool fuse_velocity = false;  // the filter fuses velocity and the receiver reports it
+  int measurement_dim = 3;     // 3 (position) or 6 (position and velocity)
+};
+
+/// The beliefs of the scenario's filter. Pure: the same scenario gives the same bits.
+FilterBeliefs make_beliefs(const Scenario& s);
+
+/// The IMU noise and sensor-error dynamics the filter believes (part of make_beliefs).
+nav::ImuNoiseModel imu_noise_model(const FilterSpec& f);
+
+/// Covariance of an error with NED variances var_ned, resolved in ECEF:
+/// C_e_n^T diag(var_ned) C_e_n.
+Eigen::Matrix3d ned_to_ecef_covariance(const Eigen::Matrix3d& C_e_n, const Eigen::Vector3d& var_ned);
+
+/// P0 of an N-state filter (15, 21, 33) whose navigation errors are NED at C_e_n.
+template <int N>
+Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Eigen::Matrix3d& C_e_n);
+
+extern template Eigen::Matrix<double, 15, 15> initial_covariance<15>(const PriorVariances&, const Eigen::Matrix3d&);
+extern template Eigen::Matrix<double, 21, 21> initial_covariance<21>(const PriorVariances&, const Eigen::Matrix3d&);
+extern template Eigen::Matrix<double, 33, 33> initial_covariance<33>(const PriorVariances&, const Eigen::Matrix3d&);
+
+}  // namespace navmc::engine

@@ -1,0 +1,46 @@
+// One Monte-Carlo trial: the trial's sensors (its own random streams, fixed
+// by (seed, trial, stream) only) corrupt the shared truth, the filter
+// estimates, and the trial's record receives, at each statistics epoch, every
+// error group of engine/error_groups.hpp (estimated minus true, with the
+// filter's variance), the NEES blocks and, at each GNSS update, the NIS.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "analysis/metrics/ensemble.hpp"
+#include "engine/beliefs.hpp"
+#include "engine/scenario.hpp"
+#include "sim/trajectory/truth.hpp"
+
+namespace navmc::engine {
+
+/// The statistics layout of a scenario (error groups, NEES blocks, NIS, epochs).
+analysis::EnsembleLayout make_layout(const Scenario& s);
+
+/// What every trial of a run shares: the scenario, its truth, the filter's
+/// beliefs and the record layout. Built once per run; read-only afterwards, so
+/// any number of threads may run trials of it at once.
+struct TrialContext {
+  TrialContext(const Scenario& s, const sim::Truth& t);
+  const Scenario& scenario;
+  const sim::Truth& truth;
+  FilterBeliefs beliefs;
+  analysis::EnsembleLayout layout;
+};
+
+/// diverged_epoch of a trial that saw the stop flag: the record is incomplete
+/// and the ensemble discards it.
+inline constexpr int kTrialAborted = -2;
+
+/// Runs one trial into a record sized from ctx.layout. The result depends only
+/// on (scenario, trial). A set *stop aborts it within 256 IMU steps
+/// (rec.diverged_epoch == kTrialAborted).
+void run_trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
+               const std::atomic<bool>* stop = nullptr);
+
+/// The same, for one trial on its own (tests, reruns).
+void run_trial(const Scenario& s, const sim::Truth& truth, std::int64_t trial, analysis::TrialRecord& rec,
+               const std::atomic<bool>* stop = nullptr);
+
+}  // namespace navmc::engine
