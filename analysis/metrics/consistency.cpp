@@ -3,26 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <map>
+#include <span>
 #include <sstream>
+
+#include "analysis/metrics/epoch_statistics.hpp"
+#include "analysis/metrics/format.hpp"
 
 namespace navmc::analysis {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::string format(double v, int digits = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-std::string percent(double share) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * share);
-  return buf;
-}
 
 }  // namespace
 
@@ -87,17 +77,7 @@ Interval EpochAverage::bounds(int epoch, double confidence) const {
 }
 
 double EpochAverage::inside_share(double confidence) const {
-  std::map<int, Interval> cache;  // bounds depend on the count only
-  int checked = 0, inside = 0;
-  for (int k = 0; k < epochs(); ++k) {
-    const int n = count_[static_cast<std::size_t>(k)];
-    if (n == 0) continue;
-    auto it = cache.find(n);
-    if (it == cache.end()) it = cache.emplace(n, anees_interval(n, dof_, confidence)).first;
-    ++checked;
-    if (it->second.contains(mean_[static_cast<std::size_t>(k)])) ++inside;
-  }
-  return checked > 0 ? static_cast<double>(inside) / checked : nan;
+  return analysis::inside_share(count_, mean_, dof_, confidence);
 }
 
 int EpochAverage::total_count() const {
@@ -131,28 +111,14 @@ Verdict EpochAverage::verdict(const std::string& name, double required_share, do
                               int max_listed) const {
   Verdict v;
   v.required_share = required_share;
-  std::map<int, Interval> cache;
-  int inside = 0, above = 0, below = 0, trials_min = 0, trials_max = 0;
   std::vector<std::pair<int, double>> listed;
-  for (int k = 0; k < epochs(); ++k) {
-    const int n = count_[static_cast<std::size_t>(k)];
-    if (n == 0) continue;
-    auto it = cache.find(n);
-    if (it == cache.end()) it = cache.emplace(n, anees_interval(n, dof_, confidence)).first;
-    trials_min = v.epochs_checked == 0 ? n : std::min(trials_min, n);
-    trials_max = std::max(trials_max, n);
-    ++v.epochs_checked;
-    const double m = mean_[static_cast<std::size_t>(k)];
-    if (it->second.contains(m)) {
-      ++inside;
-    } else {
-      if (m > it->second.upper) ++above; else ++below;
-      if (static_cast<int>(v.failing_epochs.size()) < max_listed) {
-        v.failing_epochs.push_back(k);
-        listed.emplace_back(k, m);
-      }
+  const InsideTally t = tally_inside(count_, mean_, dof_, confidence, [&](const EpochOutcome& o) {
+    if (!o.inside && static_cast<int>(v.failing_epochs.size()) < max_listed) {
+      v.failing_epochs.push_back(static_cast<int>(o.epoch));
+      listed.emplace_back(static_cast<int>(o.epoch), o.mean);
     }
-  }
+  });
+  v.epochs_checked = t.checked;
   std::ostringstream s;
   s << name << " (" << dof_ << " dof): ";
   if (v.epochs_checked == 0) {
@@ -162,21 +128,21 @@ Verdict EpochAverage::verdict(const std::string& name, double required_share, do
     v.summary = s.str();
     return v;
   }
-  v.inside_share = static_cast<double>(inside) / v.epochs_checked;
+  v.inside_share = t.share();
   v.pass = v.inside_share >= required_share;
-  const Interval b = anees_interval(trials_max, dof_, confidence);
-  s << "inside the " << percent(confidence) << " bounds at " << percent(v.inside_share) << " of "
-    << v.epochs_checked << " epochs (required " << percent(required_share) << "): "
-    << (v.pass ? "PASS" : "FAIL") << ". Trials per epoch: " << trials_min;
-  if (trials_max != trials_min) s << ".." << trials_max;
-  s << "; bounds for " << trials_max << " trials [" << format(b.lower) << ", " << format(b.upper)
-    << "], expected value " << dof_ << "; mean over epochs " << format(overall_mean()) << ".";
+  const Interval b = anees_interval(t.count_max, dof_, confidence);
+  s << "inside the " << format_percent(confidence) << " bounds at " << format_percent(v.inside_share) << " of "
+    << v.epochs_checked << " epochs (required " << format_percent(required_share) << "): "
+    << (v.pass ? "PASS" : "FAIL") << ". Trials per epoch: " << t.count_min;
+  if (t.count_max != t.count_min) s << ".." << t.count_max;
+  s << "; bounds for " << t.count_max << " trials [" << format_number(b.lower) << ", " << format_number(b.upper)
+    << "], expected value " << dof_ << "; mean over epochs " << format_number(overall_mean()) << ".";
   if (!listed.empty()) {
     s << " Outside at epoch(s)";
     for (std::size_t i = 0; i < listed.size(); ++i)
-      s << (i ? ", " : " ") << listed[i].first << " (" << format(listed[i].second) << ")";
-    if (above + below > static_cast<int>(listed.size())) s << ", ...";
-    s << "; " << above << " above (covariance too small: overconfident), " << below
+      s << (i ? ", " : " ") << listed[i].first << " (" << format_number(listed[i].second) << ")";
+    if (t.above + t.below > static_cast<int>(listed.size())) s << ", ...";
+    s << "; " << t.above << " above (covariance too small: overconfident), " << t.below
       << " below (covariance too large: pessimistic).";
   }
   v.summary = s.str();
@@ -212,8 +178,8 @@ Verdict ConsistencyCheck::nis_verdict() const {
                            options_.max_listed);
   if (nis_.total_count() > 0) {
     const Interval b = overall_nis_bounds();
-    v.summary += " Mean NIS over all epochs and trials " + format(overall_mean_nis(), 5) + " in [" +
-                 format(b.lower, 5) + ", " + format(b.upper, 5) + "].";
+    v.summary += " Mean NIS over all epochs and trials " + format_number(overall_mean_nis(), 5) + " in [" +
+                 format_number(b.lower, 5) + ", " + format_number(b.upper, 5) + "].";
   }
   return v;
 }

@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
 #include <stdexcept>
 
 #include "analysis/metrics/consistency.hpp"
+#include "analysis/metrics/epoch_statistics.hpp"
 
 namespace navmc::analysis {
 namespace {
@@ -266,20 +266,6 @@ Eigen::VectorXd EnsembleAccumulator::means_of(const MeanSums& s) {
   return out;
 }
 
-double EnsembleAccumulator::inside_share(const MeanSums& s, int dof, double confidence, int used) {
-  std::map<int, Interval> cache;  // the bounds depend on the count only
-  int checked = 0, inside = 0;
-  for (Eigen::Index k = 0; k < used; ++k) {
-    const int n = s.n[k];
-    if (n == 0) continue;
-    auto it = cache.find(n);
-    if (it == cache.end()) it = cache.emplace(n, anees_interval(n, dof, confidence)).first;
-    ++checked;
-    if (it->second.contains(s.mean[k])) ++inside;
-  }
-  return checked > 0 ? static_cast<double>(inside) / checked : nan;
-}
-
 Eigen::VectorXd EnsembleAccumulator::anees(int b) const {
   return means_of(nees_.at(static_cast<std::size_t>(b)));
 }
@@ -296,8 +282,9 @@ Interval EnsembleAccumulator::nees_bounds(int b) const {
 
 double EnsembleAccumulator::nees_inside_share(int b) const {
   const MeanSums& s = nees_.at(static_cast<std::size_t>(b));
-  return inside_share(s, layout_.nees[static_cast<std::size_t>(b)].dof, layout_.confidence,
-                      static_cast<int>(s.n.size()));
+  const auto K = static_cast<std::size_t>(s.n.size());
+  return analysis::inside_share({s.n.data(), K}, {s.mean.data(), K}, layout_.nees[static_cast<std::size_t>(b)].dof,
+                                layout_.confidence);
 }
 
 Eigen::VectorXd EnsembleAccumulator::mean_nis() const { return means_of(nis_).head(nis_used_); }
@@ -313,7 +300,8 @@ Interval EnsembleAccumulator::nis_bounds() const {
 
 double EnsembleAccumulator::nis_inside_share() const {
   if (layout_.nis_dof == 0) return nan;
-  return inside_share(nis_, layout_.nis_dof, layout_.confidence, nis_used_);
+  const auto used = static_cast<std::size_t>(nis_used_);
+  return analysis::inside_share({nis_.n.data(), used}, {nis_.mean.data(), used}, layout_.nis_dof, layout_.confidence);
 }
 
 double EnsembleAccumulator::overall_mean_nis() const {

@@ -174,7 +174,6 @@ class EnsembleAccumulator {
   };
   void check_record(const TrialRecord& r) const;
   static Eigen::VectorXd means_of(const MeanSums& s);
-  static double inside_share(const MeanSums& s, int dof, double confidence, int used);
 
   EnsembleLayout layout_;
   int position_group_ = -1;

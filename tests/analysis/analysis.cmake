@@ -3,6 +3,7 @@ navmc_test(test_analysis
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/test_chi_square.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_ensemble.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_epoch_statistics.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_h5.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_plot.cpp
   LIBS navmc::analysis navmc::io)
