@@ -15,7 +15,7 @@ install(TARGETS navmc_analysis EXPORT navmcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hpp
+install(FILES metrics/checks.hpp metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hpp
   metrics/epoch_statistics.hpp metrics/format.hpp
   DESTINATION include/navmc/analysis/metrics)
 install(FILES allan/allan.hpp DESTINATION include/navmc/analysis/allan)

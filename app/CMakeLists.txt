@@ -5,6 +5,7 @@
 add_library(navmc_app
   config/units.cpp
   config/node.cpp
+  config/checks_config.cpp
 )
 add_library(navmc::app ALIAS navmc_app)
 target_include_directories(navmc_app PUBLIC
@@ -19,7 +20,7 @@ include(config/trajectory.cmake OPTIONAL)
 include(config/sensors.cmake OPTIONAL)
 
 # The engine: scenario assembly, Monte-Carlo runner, subcommands.
-add_library(navmc_runner scenario.cpp runner.cpp commands.cpp checks.cpp sweep.cpp sweep_definition.cpp sweep_table.cpp bench.cpp effective.cpp)
+add_library(navmc_runner scenario.cpp runner.cpp commands.cpp check_report.cpp sweep.cpp sweep_definition.cpp sweep_table.cpp bench.cpp effective.cpp)
 add_library(navmc::runner ALIAS navmc_runner)
 target_link_libraries(navmc_runner PUBLIC navmc::app PRIVATE navmc_options)
 

@@ -12,7 +12,9 @@
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
-#include "app/checks.hpp"
+#include "analysis/metrics/checks.hpp"
+#include "app/check_report.hpp"
+#include "app/config/checks_config.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #ifdef NAVMC_MPI
@@ -167,7 +169,7 @@ int cmd_run(const RunCommand& c) {
     if (!c.quiet) print_summary(s, r, out);
     int status = kExitOk;
     if (c.check || s.has_checks) {
-      const auto checks = s.has_checks ? s.checks : default_checks(s.gnss.enabled);
+      const auto checks = s.has_checks ? s.checks : analysis::default_checks(s.gnss.enabled);
       const auto results = evaluate_checks(checks, *r.stats);
       std::printf("\nchecks (%s):\n", s.has_checks ? "scenario's checks block" : "default");
       if (!report_checks(results, std::cout)) status = kExitCheckFailed;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "app/config/checks_config.hpp"
 #include "app/config/sensors_config.hpp"
 #include "app/config/trajectory_config.hpp"
 

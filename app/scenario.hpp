@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/checks.hpp"
+#include "analysis/metrics/checks.hpp"
 #include "app/config/node.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 #include "sim/gnss/gnss_model.hpp"
@@ -66,7 +66,7 @@ struct Scenario {
   InitialErrorSpec initial_errors;
   FilterSpec filter;
   OutputSpec output;
-  std::vector<CheckSpec> checks;  // the `checks:` block (empty: none declared)
+  std::vector<analysis::CheckSpec> checks;  // the `checks:` block (empty: none declared)
   bool has_checks = false;
   std::string resolved_yaml;   // the resolved scenario (presets, includes, --set applied)
   TreePtr resolved_tree;       // the same as a tree (for sweeps)

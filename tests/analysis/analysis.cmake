@@ -1,6 +1,7 @@
 # tests/analysis: statistics, HDF5 layout, plotting script.
 navmc_test(test_analysis
   SOURCES
+    ${CMAKE_CURRENT_LIST_DIR}/test_checks.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_chi_square.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_ensemble.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_epoch_statistics.cpp

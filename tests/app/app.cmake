@@ -7,7 +7,8 @@ navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::runner)
 # The MPI build's record codec and scenario round trip (app/mpi/), in every build.
 navmc_test(test_mpi_codec SOURCES app/test_mpi_codec.cpp ${PROJECT_SOURCE_DIR}/app/mpi/record_codec.cpp
   LIBS navmc::runner)
-# Consistency gate (app/checks.cpp): parsing and evaluation, then the real binary.
+# Consistency gate (analysis/metrics/checks.cpp, app/config/checks_config.cpp,
+# app/check_report.cpp): parsing and evaluation, then the real binary.
 navmc_test(test_checks SOURCES app/test_checks.cpp LIBS navmc::runner)
 add_test(NAME check_gate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/check_gate.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/checks)

@@ -1,5 +1,6 @@
-// The consistency gate (app/checks.hpp): parsing of the `checks:` block (strict
-// keys, units, errors with key path and file:line), the default gate, and the
+// The consistency gate (analysis/metrics/checks.hpp, app/config/checks_config.hpp,
+// app/check_report.hpp): parsing of the `checks:` block (strict keys, units,
+// errors with key path and file:line), the default gate, and the
 // evaluation of each kind of check on ensembles whose statistics are known by
 // construction (deterministic errors and NEES values), plus one statistical
 // case (chi-square NEES draws) whose pass/fail follows from binomial bounds.
@@ -11,15 +12,22 @@
 #include <string>
 
 #include "analysis/metrics/chi_square.hpp"
-#include "app/checks.hpp"
+#include "analysis/metrics/checks.hpp"
+#include "app/check_report.hpp"
+#include "app/config/checks_config.hpp"
 #include "app/config/node.hpp"
+#include "engine/error_groups.hpp"
 #include "sim/random/rng.hpp"
 
 namespace navmc::app {
 namespace {
 
+using analysis::CheckResult;
+using analysis::CheckSpec;
+using analysis::default_checks;
 using analysis::EnsembleAccumulator;
 using analysis::EnsembleLayout;
+using analysis::evaluate_checks;
 using analysis::TrialRecord;
 using Kind = CheckSpec::Kind;
 using Axis = CheckSpec::Axis;
@@ -136,6 +144,33 @@ TEST(ParseChecks, ErrorsNameKeyPathAndFileLine) {
     EXPECT_EQ(msg.rfind("checks.yaml:", 0), 0u) << msg;  // starts with file:line
     EXPECT_NE(msg.find_first_of("0123456789"), std::string::npos) << msg;
   }
+}
+
+// Every error group of engine/error_groups.hpp is accepted, with its components
+// as axes; the groups that not every filter estimates name the filter.states
+// that do (shown when a run lacks the group).
+TEST(ParseChecks, GroupsAxesAndRequiredStatesComeFromTheErrorGroupTable) {
+  for (const engine::ErrorGroupInfo& g : engine::kErrorGroups) {
+    const std::string last_axis(engine::axis_labels(g.axes)[static_cast<std::size_t>(g.dim - 1)]);
+    const auto c = parse("checks:\n  - {rms: " + std::string(g.name) + ", axis: " + last_axis + ", below: 1}\n");
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_EQ(c[0].quantity, g.name);
+    EXPECT_EQ(c[0].axis_mode, Axis::component);
+    EXPECT_EQ(c[0].axis, g.dim - 1) << g.name;
+  }
+  const auto c = parse(
+      "checks:\n"
+      "  - {rms: accel_scale_factor, below: 100 ppm}\n"
+      "  - {rms_over_sigma: gyro_cross_coupling, axis: zy, within: [0.5, 2]}\n"
+      "  - {rms: velocity_ned, axis: vertical, below: 1 m/s}\n"
+      "  - {nees: position, inside_share: 0.9}\n");
+  EXPECT_EQ(c[0].absent_hint, "estimated only with filter.states: scale_factors or cross_couplings");
+  EXPECT_NEAR(c[0].limit, 1e-4, 1e-18);
+  EXPECT_EQ(c[1].absent_hint, "estimated only with filter.states: cross_couplings");
+  EXPECT_EQ(c[1].axis, 5);
+  EXPECT_EQ(c[2].absent_hint, "");  // every filter estimates velocity
+  EXPECT_EQ(c[2].axis_mode, Axis::vertical);
+  EXPECT_EQ(c[3].absent_hint, "");
 }
 
 TEST(DefaultChecks, IssueDefinition) {
