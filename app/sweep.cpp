@@ -159,13 +159,6 @@ void check_header(const h5::Group& root, const Plan& P, const fs::path& file) {
                       "; rerun with --force (without --resume) to start the sweep over");
 }
 
-// The h5 wrapper has no "remove a link"; this one HDF5 call (used only when a
-// complete sweep file is re-tabulated) would belong in analysis/io.
-void remove_child(h5::Group& g, const std::string& name) {
-  if (H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT) < 0)
-    throw h5::Error("HDF5: cannot remove '" + name + "' from '" + g.file_path() + "'");
-}
-
 fs::path temp_beside(const fs::path& p) {
   fs::path t = p;
   t += ".tmp." + std::to_string(static_cast<long long>(::getpid()));
@@ -417,7 +410,7 @@ int cmd_sweep(const SweepCommand& c) {
       TempGuard guard{tmp};
       fs::copy_file(P.partial, tmp, fs::copy_options::overwrite_existing);
       h5::File f = h5::File::open_read_write(tmp);
-      if (f.root().exists("sweep")) remove_child(f.root(), "sweep");
+      if (f.root().exists("sweep")) f.root().remove("sweep");
       std::vector<PointMetrics> metrics;
       for (std::size_t p = 0; p < n; ++p) metrics.push_back(read_point_metrics(f.root().open_group(point_group(P, p))));
       try {

@@ -1,6 +1,7 @@
 // RAII wrapper over the HDF5 C API; see h5.hpp.
 #include "analysis/io/h5.hpp"
 
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,9 +10,22 @@
 #include <mutex>
 #include <numeric>
 #include <system_error>
+#include <type_traits>
 
 namespace navmc::analysis::h5 {
+
+// h5.hpp spells HDF5's types without <hdf5.h>.
+static_assert(std::is_same_v<hid_t, Id>, "h5::Id must be hid_t (int64_t since HDF5 1.10)");
+static_assert(H5I_INVALID_HID == kInvalidId, "h5::kInvalidId must be H5I_INVALID_HID");
+static_assert(std::is_same_v<herr_t, int>, "Handle::Closer returns herr_t as int");
+static_assert(std::is_unsigned_v<hsize_t> && sizeof(hsize_t) == sizeof(Shape::value_type),
+              "h5::Shape must hold hsize_t values");
+
 namespace {
+
+// HDF5's dimension type: a Shape passed to (or read from) the library.
+using Dims = std::vector<hsize_t>;
+Dims dims_of(const Shape& shape) { return {shape.begin(), shape.end()}; }
 
 // The deepest message on HDF5's error stack (the most specific cause), then clears it.
 std::string hdf5_message() {
@@ -55,8 +69,8 @@ std::string g_first_failure;  // HDF5's message of the first failed close
   fail_at(what, object, file);
 }
 
-hsize_t element_count(const Shape& shape) {
-  return std::accumulate(shape.begin(), shape.end(), hsize_t{1}, std::multiplies<>());
+std::uint64_t element_count(const Shape& shape) {
+  return std::accumulate(shape.begin(), shape.end(), std::uint64_t{1}, std::multiplies<>());
 }
 
 std::string shape_text(const Shape& shape) {
@@ -65,16 +79,18 @@ std::string shape_text(const Shape& shape) {
   return s + ")";
 }
 
-Handle make_space(const Shape& shape, const Shape* max_shape = nullptr) {
+Handle make_space(const Dims& dims, const Dims* max_dims = nullptr) {
   hid_t id;
-  if (shape.empty()) {
+  if (dims.empty()) {
     id = H5Screate(H5S_SCALAR);
   } else {
-    id = H5Screate_simple(static_cast<int>(shape.size()), shape.data(),
-                          max_shape != nullptr ? max_shape->data() : nullptr);
+    id = H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
+                          max_dims != nullptr ? max_dims->data() : nullptr);
   }
   return {id, H5Sclose};
 }
+
+Handle make_space(const Shape& shape) { return make_space(dims_of(shape)); }
 
 Handle string_type() {
   Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -83,12 +99,35 @@ Handle string_type() {
   return t;
 }
 
+// The file and memory types of an element type; `owned` keeps a string type alive.
+struct Types {
+  Handle owned;
+  hid_t file = H5I_INVALID_HID;
+  hid_t memory = H5I_INVALID_HID;
+};
+
+Types types_of(ElementType type) {
+  switch (type) {
+    case ElementType::f64:
+      return {Handle(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE};
+    case ElementType::i64:
+      return {Handle(), H5T_STD_I64LE, H5T_NATIVE_INT64};
+    case ElementType::u64:
+      return {Handle(), H5T_STD_U64LE, H5T_NATIVE_UINT64};
+    case ElementType::string:
+      break;
+  }
+  Types t{string_type()};
+  t.file = t.memory = t.owned.get();
+  return t;
+}
+
 Shape space_shape(hid_t space) {
   const int rank = H5Sget_simple_extent_ndims(space);
   if (rank <= 0) return {};
-  Shape dims(static_cast<std::size_t>(rank));
+  Dims dims(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  return dims;
+  return {dims.begin(), dims.end()};
 }
 
 // Chunk dims clipped to [1, dim]; empty if some dimension is 0 (no chunking possible).
@@ -100,7 +139,7 @@ Shape clip_chunk(const Shape& chunk, const Shape& dims) {
   Shape c(chunk.size());
   for (std::size_t i = 0; i < dims.size(); ++i) {
     if (dims[i] == 0) return {};
-    c[i] = std::clamp<hsize_t>(chunk[i], 1, dims[i]);
+    c[i] = std::clamp<std::uint64_t>(chunk[i], 1, dims[i]);
   }
   return c;
 }
@@ -108,7 +147,8 @@ Shape clip_chunk(const Shape& chunk, const Shape& dims) {
 Handle make_dcpl(const Shape& chunk, const DatasetOptions& options) {
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (!chunk.empty()) {
-    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    const Dims dims = dims_of(chunk);
+    H5Pset_chunk(dcpl.get(), static_cast<int>(dims.size()), dims.data());
     if (options.deflate > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
       if (options.shuffle) H5Pset_shuffle(dcpl.get());
       H5Pset_deflate(dcpl.get(), static_cast<unsigned>(std::min(options.deflate, 9)));
@@ -167,17 +207,17 @@ std::string Object::child_path(const std::string& name) const {
   return path_ + "/" + name;
 }
 
-void Object::write_attr(const std::string& key, hid_t file_type, hid_t mem_type, const void* data,
-                        const Shape& shape) {
+void Object::write_attr(const std::string& key, ElementType type, const void* data, const Shape& shape) {
   const std::string where = path_ + "@" + key;
   const htri_t exists = H5Aexists(h_.get(), key.c_str());
   if (exists < 0) fail("cannot query attribute", where);
   if (exists > 0 && H5Adelete(h_.get(), key.c_str()) < 0) fail("cannot replace attribute", where);
   const Handle space = make_space(shape);
-  const Handle attr(H5Acreate2(h_.get(), key.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+  const Types types = types_of(type);
+  const Handle attr(H5Acreate2(h_.get(), key.c_str(), types.file, space.get(), H5P_DEFAULT, H5P_DEFAULT),
                     H5Aclose);
   if (attr.get() < 0) fail("cannot create attribute", where);
-  if (element_count(shape) > 0 && H5Awrite(attr.get(), mem_type, data) < 0)
+  if (element_count(shape) > 0 && H5Awrite(attr.get(), types.memory, data) < 0)
     fail_write("cannot write attribute", where, file_ ? *file_ : std::string("?"));
 }
 
@@ -188,33 +228,25 @@ Handle Object::open_attr(const std::string& key) const {
 }
 
 void Object::set_attr(const std::string& key, const std::string& value) {
-  const Handle type = string_type();
   const char* p = value.c_str();
-  write_attr(key, type.get(), type.get(), &p, {});
+  write_attr(key, ElementType::string, &p, {});
 }
 
-void Object::set_attr(const std::string& key, double value) {
-  write_attr(key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, {});
-}
+void Object::set_attr(const std::string& key, double value) { write_attr(key, ElementType::f64, &value, {}); }
 
-void Object::set_attr(const std::string& key, std::int64_t value) {
-  write_attr(key, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, {});
-}
+void Object::set_attr(const std::string& key, std::int64_t value) { write_attr(key, ElementType::i64, &value, {}); }
 
-void Object::set_attr(const std::string& key, std::uint64_t value) {
-  write_attr(key, H5T_STD_U64LE, H5T_NATIVE_UINT64, &value, {});
-}
+void Object::set_attr(const std::string& key, std::uint64_t value) { write_attr(key, ElementType::u64, &value, {}); }
 
 void Object::set_attr(const std::string& key, const std::vector<std::string>& values) {
-  const Handle type = string_type();
   std::vector<const char*> p;
   p.reserve(values.size());
   for (const std::string& s : values) p.push_back(s.c_str());
-  write_attr(key, type.get(), type.get(), p.data(), {values.size()});
+  write_attr(key, ElementType::string, p.data(), {values.size()});
 }
 
 void Object::set_attr(const std::string& key, const std::vector<double>& values) {
-  write_attr(key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), {values.size()});
+  write_attr(key, ElementType::f64, values.data(), {values.size()});
 }
 
 bool Object::has_attr(const std::string& key) const {
@@ -347,27 +379,28 @@ Int64Array Dataset::read_int64() const {
 
 void AppendableDataset::append(const double* row) {
   if (integer_) fail("double row appended to the int64 dataset", path_);
-  append_raw(row, H5T_NATIVE_DOUBLE);
+  append_raw(row);
 }
 
 void AppendableDataset::append(const std::int64_t* row) {
   if (!integer_) fail("int64 row appended to the double dataset", path_);
-  append_raw(row, H5T_NATIVE_INT64);
+  append_raw(row);
 }
 
-void AppendableDataset::append_raw(const void* row, hid_t mem_type) {
-  Shape dims{rows_ + 1};
+void AppendableDataset::append_raw(const void* row) {
+  Dims dims{rows_ + 1};
   dims.insert(dims.end(), row_shape_.begin(), row_shape_.end());
   if (H5Dset_extent(h_.get(), dims.data()) < 0) fail_write("cannot extend dataset", path_, file_ ? *file_ : std::string("?"));
   const Handle file_space(H5Dget_space(h_.get()), H5Sclose);
-  Shape start(dims.size(), 0);
+  Dims start(dims.size(), 0);
   start[0] = rows_;
-  Shape count = dims;
+  Dims count = dims;
   count[0] = 1;
   if (H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                           nullptr) < 0)
     fail("cannot select a row of", path_);
   const Handle mem_space = make_space(count);
+  const hid_t mem_type = integer_ ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
   if (H5Dwrite(h_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, row) < 0)
     fail_write("cannot append a row to", path_, file_ ? *file_ : std::string("?"));
   ++rows_;
@@ -444,26 +477,32 @@ std::vector<std::string> Group::children() const {
   return names;
 }
 
-Dataset Group::write_raw(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
-                         const Shape& shape, const DatasetOptions& options) {
+void Group::remove(const std::string& name) {
+  if (H5Ldelete(h_.get(), name.c_str(), H5P_DEFAULT) < 0)
+    throw Error("HDF5: cannot remove '" + name + "' from '" + file_path() + "'");
+}
+
+Dataset Group::write_raw(const std::string& name, ElementType type, const void* data, const Shape& shape,
+                         const DatasetOptions& options) {
   const std::string where = child_path(name);
   const Handle space = make_space(shape);
+  const Types types = types_of(type);
   const Handle dcpl = make_dcpl(clip_chunk(options.chunk, shape), options);
   const Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle d(H5Dcreate2(h_.get(), name.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(),
+  Handle d(H5Dcreate2(h_.get(), name.c_str(), types.file, space.get(), lcpl.get(), dcpl.get(),
                       H5P_DEFAULT),
            H5Dclose);
   if (d.get() < 0) fail("cannot create dataset " + shape_text(shape), where);
   if (element_count(shape) > 0 &&
-      H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+      H5Dwrite(d.get(), types.memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail_write("cannot write dataset", where, file_ ? *file_ : std::string("?"));
   return Dataset(std::move(d), file_, where);
 }
 
 Dataset Group::write(const std::string& name, const double* data, const Shape& shape,
                      const DatasetOptions& options) {
-  return write_raw(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, shape, options);
+  return write_raw(name, ElementType::f64, data, shape, options);
 }
 
 Dataset Group::write(const std::string& name, const std::vector<double>& values,
@@ -473,18 +512,18 @@ Dataset Group::write(const std::string& name, const std::vector<double>& values,
 
 Dataset Group::write(const std::string& name, const Eigen::VectorXd& values,
                      const DatasetOptions& options) {
-  return write(name, values.data(), {static_cast<hsize_t>(values.size())}, options);
+  return write(name, values.data(), {static_cast<std::uint64_t>(values.size())}, options);
 }
 
 Dataset Group::write(const std::string& name, const RowMatrixXd& values,
                      const DatasetOptions& options) {
   return write(name, values.data(),
-               {static_cast<hsize_t>(values.rows()), static_cast<hsize_t>(values.cols())}, options);
+               {static_cast<std::uint64_t>(values.rows()), static_cast<std::uint64_t>(values.cols())}, options);
 }
 
 Dataset Group::write_int64(const std::string& name, const std::int64_t* data, const Shape& shape,
                            const DatasetOptions& options) {
-  return write_raw(name, H5T_STD_I64LE, H5T_NATIVE_INT64, data, shape, options);
+  return write_raw(name, ElementType::i64, data, shape, options);
 }
 
 Dataset Group::write_int64(const std::string& name, const std::vector<std::int64_t>& values,
@@ -495,31 +534,31 @@ Dataset Group::write_int64(const std::string& name, const std::vector<std::int64
 AppendableDataset Group::create_appendable(const std::string& name, const Shape& row_shape,
                                            const DatasetOptions& options, bool integer) {
   const std::string where = child_path(name);
-  for (hsize_t d : row_shape)
+  for (std::uint64_t d : row_shape)
     if (d == 0) fail("appendable dataset with an empty row shape " + shape_text(row_shape), where);
   Shape dims{0};
   dims.insert(dims.end(), row_shape.begin(), row_shape.end());
-  Shape max_dims = dims;
+  Dims max_dims = dims_of(dims);
   max_dims[0] = H5S_UNLIMITED;
   Shape chunk;
   if (!options.chunk.empty()) {
     if (options.chunk.size() != dims.size()) fail("chunk rank differs from the rank of", where);
     chunk = options.chunk;
-    chunk[0] = std::max<hsize_t>(chunk[0], 1);
-    for (std::size_t i = 1; i < dims.size(); ++i) chunk[i] = std::clamp<hsize_t>(chunk[i], 1, dims[i]);
+    chunk[0] = std::max<std::uint64_t>(chunk[0], 1);
+    for (std::size_t i = 1; i < dims.size(); ++i) chunk[i] = std::clamp<std::uint64_t>(chunk[i], 1, dims[i]);
   } else {
     // Rows per chunk: as many as fit in 64 KiB (at least one); a row larger than
     // 1 MiB is split along its largest dimension.
     chunk = dims;
-    const hsize_t row_elements = element_count(row_shape);
-    chunk[0] = std::max<hsize_t>(1, (hsize_t{1} << 16) / (8 * row_elements));
-    constexpr hsize_t max_elements = (hsize_t{1} << 20) / 8;
+    const std::uint64_t row_elements = element_count(row_shape);
+    chunk[0] = std::max<std::uint64_t>(1, (std::uint64_t{1} << 16) / (8 * row_elements));
+    constexpr std::uint64_t max_elements = (std::uint64_t{1} << 20) / 8;
     while (element_count(chunk) > max_elements && chunk.size() > 1) {
       auto largest = std::max_element(chunk.begin() + 1, chunk.end());
       *largest = (*largest + 1) / 2;
     }
   }
-  const Handle space = make_space(dims, &max_dims);
+  const Handle space = make_space(dims_of(dims), &max_dims);
   const Handle dcpl = make_dcpl(chunk, options);
   const Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
@@ -532,11 +571,10 @@ AppendableDataset Group::create_appendable(const std::string& name, const Shape&
 }
 
 Dataset Group::write_strings(const std::string& name, const std::vector<std::string>& values) {
-  const Handle type = string_type();
   std::vector<const char*> p;
   p.reserve(values.size());
   for (const std::string& v : values) p.push_back(v.c_str());
-  return write_raw(name, type.get(), type.get(), p.data(), {values.size()}, {});
+  return write_raw(name, ElementType::string, p.data(), {values.size()}, {});
 }
 
 std::vector<std::string> Group::read_strings(const std::string& name) const {

@@ -10,9 +10,10 @@
 //   that reduces the trials in order.
 // - Files are opened with H5F_CLOSE_STRONG: File::close() closes every object of
 //   the file, so a file is complete on disk when close() returns.
+// - No HDF5 header here (only analysis/io/*.cpp include HDF5's): an identifier
+//   is a std::int64_t (hid_t since HDF5 1.10), a dimension a std::uint64_t (the
+//   width of hsize_t); h5.cpp asserts both.
 #pragma once
-
-#include <hdf5.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -25,8 +26,21 @@
 
 namespace navmc::analysis::h5 {
 
-/// Dataset dimensions, outermost first.
-using Shape = std::vector<hsize_t>;
+/// An HDF5 identifier (hid_t).
+using Id = std::int64_t;
+/// The identifier of nothing (H5I_INVALID_HID).
+inline constexpr Id kInvalidId = -1;
+
+/// Dataset dimensions, outermost first (hsize_t values).
+using Shape = std::vector<std::uint64_t>;
+
+/// What a dataset or attribute holds, in the file and in memory.
+enum class ElementType {
+  f64,     ///< IEEE double, little-endian in the file
+  i64,     ///< int64, little-endian in the file
+  u64,     ///< uint64, little-endian in the file
+  string,  ///< variable-length UTF-8 string (memory: const char*)
+};
 
 /// Any failure of this layer.
 class Error : public std::runtime_error {
@@ -46,20 +60,20 @@ void silence_errors();
 /// Owns one HDF5 identifier; closes it with the matching H5?close.
 class Handle {
  public:
-  using Closer = herr_t (*)(hid_t);
+  using Closer = int (*)(Id);  ///< H5Dclose, H5Gclose, ... (herr_t is int)
   Handle() = default;
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(Handle&& o) noexcept : id_(o.id_), closer_(o.closer_) { o.id_ = H5I_INVALID_HID; }
+  Handle(Id id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(Handle&& o) noexcept : id_(o.id_), closer_(o.closer_) { o.id_ = kInvalidId; }
   Handle& operator=(Handle&& o) noexcept;
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   ~Handle() { reset(); }
   void reset() noexcept;  ///< closes now (no-op if already closed by H5F_CLOSE_STRONG)
-  [[nodiscard]] hid_t get() const { return id_; }
+  [[nodiscard]] Id get() const { return id_; }
   [[nodiscard]] bool valid() const;
 
  private:
-  hid_t id_ = H5I_INVALID_HID;
+  Id id_ = kInvalidId;
   Closer closer_ = nullptr;
 };
 
@@ -97,7 +111,7 @@ class Object {
  public:
   [[nodiscard]] const std::string& file_path() const { return *file_; }
   [[nodiscard]] const std::string& path() const { return path_; }  ///< object path in the file
-  [[nodiscard]] hid_t id() const { return h_.get(); }
+  [[nodiscard]] Id id() const { return h_.get(); }
 
   // Attributes; setting an existing attribute replaces it.
   void set_attr(const std::string& key, const std::string& value);
@@ -125,8 +139,7 @@ class Object {
   /// Throws Error: "<what> '<object>' in '<file>': <innermost HDF5 message>".
   [[noreturn]] void fail(const std::string& what, const std::string& object) const;
   [[nodiscard]] std::string child_path(const std::string& name) const;
-  void write_attr(const std::string& key, hid_t file_type, hid_t mem_type, const void* data,
-                  const Shape& shape);
+  void write_attr(const std::string& key, ElementType type, const void* data, const Shape& shape);
   Handle open_attr(const std::string& key) const;
 
   Handle h_;
@@ -157,7 +170,7 @@ class AppendableDataset : public Object {
   void append(const double* row);
   /// Appends one row of int64 values (dataset created with an int64 type).
   void append(const std::int64_t* row);
-  [[nodiscard]] hsize_t rows() const { return rows_; }
+  [[nodiscard]] std::uint64_t rows() const { return rows_; }
   [[nodiscard]] const Shape& row_shape() const { return row_shape_; }
 
  private:
@@ -165,10 +178,10 @@ class AppendableDataset : public Object {
                     Shape row_shape, bool integer)
       : Object(std::move(h), std::move(file), std::move(path)),
         row_shape_(std::move(row_shape)), integer_(integer) {}
-  void append_raw(const void* row, hid_t mem_type);
+  void append_raw(const void* row);  // a row of the dataset's type (integer_: int64, else double)
   Shape row_shape_;
   bool integer_ = false;
-  hsize_t rows_ = 0;
+  std::uint64_t rows_ = 0;
   friend class Group;
 };
 
@@ -187,6 +200,8 @@ class Group : public Object {
   [[nodiscard]] bool is_dataset(const std::string& name) const;
   /// Names of the direct children, in name order.
   [[nodiscard]] std::vector<std::string> children() const;
+  /// Removes the child link `name` (group or dataset). @throws Error if there is none.
+  void remove(const std::string& name);
 
   /// Writes a double dataset of the given shape from row-major data.
   Dataset write(const std::string& name, const double* data, const Shape& shape,
@@ -221,8 +236,8 @@ class Group : public Object {
 
  private:
   using Object::Object;
-  Dataset write_raw(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
-                    const Shape& shape, const DatasetOptions& options);
+  Dataset write_raw(const std::string& name, ElementType type, const void* data, const Shape& shape,
+                    const DatasetOptions& options);
   friend class File;
 };
 

@@ -160,12 +160,12 @@ TrialWriter::TrialWriter(Group& parent, const EnsembleLayout& layout, int deflat
   Group trials = parent.require_group("trials");
   DatasetOptions options;
   options.deflate = deflate;
-  const auto K = static_cast<hsize_t>(layout_.epochs());
+  const auto K = static_cast<std::uint64_t>(layout_.epochs());
   if (K == 0) throw Error("TrialWriter: the layout has no epochs");
   groups_.reserve(layout_.groups.size());
   for (const GroupLayout& g : layout_.groups) {
     AppendableDataset d =
-        trials.create_appendable(g.name, {K, static_cast<hsize_t>(g.dim)}, options);
+        trials.create_appendable(g.name, {K, static_cast<std::uint64_t>(g.dim)}, options);
     d.set_attr("units", g.units);
     if (!g.axes.empty()) d.set_attr("axes", g.axes);
     groups_.push_back(std::move(d));
@@ -179,8 +179,8 @@ void TrialWriter::append(const TrialRecord& r) {
   if (r.error.size() != groups_.size()) throw Error("TrialWriter::append: record does not match the layout");
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const RowMatrixXd& e = r.error[g];
-    if (static_cast<hsize_t>(e.rows()) != groups_[g].row_shape()[0] ||
-        static_cast<hsize_t>(e.cols()) != groups_[g].row_shape()[1])
+    if (static_cast<std::uint64_t>(e.rows()) != groups_[g].row_shape()[0] ||
+        static_cast<std::uint64_t>(e.cols()) != groups_[g].row_shape()[1])
       throw Error("TrialWriter::append: group '" + layout_.groups[g].name + "' has the wrong size");
     groups_[g].append(e.data());
   }

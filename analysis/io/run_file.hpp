@@ -75,14 +75,14 @@ class TrialWriter {
   TrialWriter(Group& parent, const EnsembleLayout& layout, int deflate = 4);
   /// Appends the record's errors (NaN where not available), its trial index and status.
   void append(const TrialRecord& record);
-  [[nodiscard]] hsize_t rows() const { return rows_; }
+  [[nodiscard]] std::uint64_t rows() const { return rows_; }
 
  private:
   EnsembleLayout layout_;
   std::vector<AppendableDataset> groups_;
   std::optional<AppendableDataset> trial_;
   std::optional<AppendableDataset> status_;
-  hsize_t rows_ = 0;
+  std::uint64_t rows_ = 0;
 };
 
 }  // namespace navmc::analysis::h5

@@ -1,6 +1,7 @@
 // HDF5 layer: round trips, the run layout against an independent recomputation from the
 // per-trial data in the same file, errors, and atomic replacement.
 #include <gtest/gtest.h>
+#include <hdf5.h>  // the files are also inspected with HDF5 itself (filters, hsize_t)
 #include <unistd.h>
 
 #include <cmath>

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <hdf5.h>  // hsize_t, in a comparison of dataset shapes
 
 #include "analysis/io/h5.hpp"
 
