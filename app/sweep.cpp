@@ -20,8 +20,6 @@
 // differences between points come from the parameter, not from the noise.
 #include "app/sweep.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +28,7 @@
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
+#include "analysis/io/temp_file.hpp"
 #include "app/commands.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
@@ -159,12 +158,6 @@ void check_header(const h5::Group& root, const Plan& P, const fs::path& file) {
                       "; rerun with --force (without --resume) to start the sweep over");
 }
 
-fs::path temp_beside(const fs::path& p) {
-  fs::path t = p;
-  t += ".tmp." + std::to_string(static_cast<long long>(::getpid()));
-  return t;
-}
-
 // Removes a temporary file unless released.
 struct TempGuard {
   fs::path path;
@@ -176,7 +169,7 @@ struct TempGuard {
 };
 
 void write_text_atomically(const fs::path& target, const std::string& text) {
-  const fs::path tmp = temp_beside(target);
+  const fs::path tmp = analysis::io::temp_path_for(target);
   TempGuard guard{tmp};
   {
     std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
@@ -291,7 +284,7 @@ int cmd_sweep(const SweepCommand& c) {
   try {
     // The partial file: fresh, the interrupted one, or a copy of a complete sweep.
     if (!source || *source == P.out) {
-      const fs::path tmp = temp_beside(P.partial);
+      const fs::path tmp = analysis::io::temp_path_for(P.partial);
       TempGuard guard{tmp};
       try {
         if (source) {
@@ -346,7 +339,7 @@ int cmd_sweep(const SweepCommand& c) {
         truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
         truth_of = key;
       }
-      const fs::path tmp = temp_beside(P.partial);
+      const fs::path tmp = analysis::io::temp_path_for(P.partial);
       TempGuard guard{tmp};
       fs::copy_file(P.partial, tmp, fs::copy_options::overwrite_existing);
       RunResult r;
@@ -406,7 +399,7 @@ int cmd_sweep(const SweepCommand& c) {
     // Final file: the partial plus /sweep, moved into place atomically.
     SweepTable table;
     {
-      const fs::path tmp = temp_beside(P.out);
+      const fs::path tmp = analysis::io::temp_path_for(P.out);
       TempGuard guard{tmp};
       fs::copy_file(P.partial, tmp, fs::copy_options::overwrite_existing);
       h5::File f = h5::File::open_read_write(tmp);

@@ -2,7 +2,6 @@
 #include "analysis/io/h5.hpp"
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -11,6 +10,8 @@
 #include <numeric>
 #include <system_error>
 #include <type_traits>
+
+#include "analysis/io/temp_file.hpp"
 
 namespace navmc::analysis::h5 {
 
@@ -676,8 +677,7 @@ void File::close() {
 // ---------------------------------------------------------------- AtomicFile
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
-  temp_ = target_;
-  temp_ += ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+  temp_ = io::temp_path_for(target_);
   try {
     file_ = File::create(temp_, /*overwrite=*/true);
   } catch (...) {

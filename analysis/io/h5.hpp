@@ -270,7 +270,7 @@ class File {
 };
 
 /// Writes a file beside its target and moves it into place only on commit():
-/// `<target>.tmp.<pid>` is created at construction; commit() closes it and renames
+/// `<target>.tmp.<pid>` (io::temp_path_for, temp_file.hpp) is created at construction; commit() closes it and renames
 /// it over the target (atomic on POSIX file systems); destruction without commit
 /// removes the temporary file, so an existing target is never left half-written.
 class AtomicFile {

@@ -35,6 +35,7 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/io/temp_file.hpp"
 #include "app/commands.hpp"
 #include "app/mpi/record_codec.hpp"
 #include "app/progress.hpp"
@@ -183,7 +184,7 @@ extern "C" void on_stop_signal(int) {
 
 void arm_temp_removal() {
   g_temp_count = 0;
-  const std::string suffix = ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+  const std::string suffix = analysis::io::temp_suffix();
   int n = 0;
   if (DIR* d = ::opendir("/proc/self/fd")) {
     while (const dirent* e = ::readdir(d)) {

@@ -12,6 +12,7 @@
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
+#include "analysis/io/temp_file.hpp"
 #include "analysis/metrics/consistency.hpp"
 #include "tests/analysis/run_fixture.hpp"
 
@@ -280,6 +281,32 @@ TEST(H5, RunLayoutMatchesRecomputationFromTrials) {
     if (status.data[t] == 0) final_h.push_back(std::hypot(pos(t, K - 1, 0), pos(t, K - 1, 1)));
   EXPECT_EQ(s.cep50, empirical_quantile(final_h, 0.5));
   EXPECT_EQ(s.cep95, empirical_quantile(final_h, 0.95));
+}
+
+// One naming rule for every temporary file (AtomicFile, the sweep's copies, the
+// MPI stop handler's search): <target>.tmp.<pid>.
+TEST(TempFile, TargetPlusDotTmpDotPid) {
+  const std::string pid = std::to_string(::getpid());
+  EXPECT_EQ(navmc::analysis::io::temp_suffix(), ".tmp." + pid);
+  EXPECT_EQ(navmc::analysis::io::temp_path_for("/a/b/run.h5"), fs::path("/a/b/run.h5.tmp." + pid));
+  const fs::path target = scratch("named.h5");
+  AtomicFile a(target);
+  EXPECT_EQ(a.temp_path(), navmc::analysis::io::temp_path_for(target));
+}
+
+TEST(H5, GroupRemoveUnlinksAChild) {
+  const fs::path path = scratch("remove.h5");
+  File f = File::create(path);
+  f.root().write("kept", std::vector<double>{1.0});
+  f.root().create_group("gone/deeper").write("x", std::vector<double>{2.0});
+  f.root().remove("gone");
+  EXPECT_EQ(f.root().children(), (std::vector<std::string>{"kept"}));
+  try {
+    f.root().remove("gone");
+    ADD_FAILURE() << "removed a missing child";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "HDF5: cannot remove 'gone' from '" + path.string() + "'");
+  }
 }
 
 }  // namespace
