@@ -3,8 +3,11 @@
 add_library(navmc_analysis
   # metrics/: statistics with consistency bounds, the consistency checks
   metrics/chi_square.cpp
+  metrics/epoch_statistics.cpp
+  metrics/format.cpp
   metrics/consistency.cpp
   metrics/ensemble.cpp
+  metrics/checks.cpp
   # allan/: overlapping Allan deviation and theoretical curves
   allan/allan.cpp
 )
@@ -21,7 +24,8 @@ install(TARGETS navmc_analysis EXPORT navmcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hpp
+install(FILES metrics/checks.hpp metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hpp
+  metrics/epoch_statistics.hpp metrics/format.hpp
   DESTINATION include/navmc/analysis/metrics)
 install(FILES allan/allan.hpp DESTINATION include/navmc/analysis/allan)
 
@@ -29,7 +33,9 @@ install(FILES allan/allan.hpp DESTINATION include/navmc/analysis/allan)
 add_library(navmc_analysis_io
   io/h5.cpp
   io/run_file.cpp
+  io/temp_file.cpp
 )
 add_library(navmc::analysis_io ALIAS navmc_analysis_io)
 target_include_directories(navmc_analysis_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(navmc_analysis_io PUBLIC navmc::analysis hdf5::hdf5 PRIVATE $<BUILD_INTERFACE:navmc_options>)
+# HDF5 is PRIVATE: no header of analysis/io includes it (h5::Id is its hid_t).
+target_link_libraries(navmc_analysis_io PUBLIC navmc::analysis PRIVATE hdf5::hdf5 $<BUILD_INTERFACE:navmc_options>)

@@ -7,6 +7,7 @@ add_library(navmc_config
   config/node.cpp
   config/sensors_config.cpp
   config/trajectory_config.cpp
+  config/checks_config.cpp
 )
 add_library(navmc::config ALIAS navmc_config)
 target_include_directories(navmc_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
@@ -15,7 +16,7 @@ target_link_libraries(navmc_config PUBLIC navmc::sim yaml-cpp PRIVATE $<BUILD_IN
 add_library(navmc_cli
   scenario.cpp
   effective.cpp
-  checks.cpp
+  check_report.cpp
   run.cpp
   commands.cpp
   sweep.cpp

@@ -1,6 +1,7 @@
 // The progress line of a Monte-Carlo run on stderr: trials done, rate, ETA;
 // a bar redrawn in place on a terminal, one line per 10% otherwise, nothing
-// when quiet. Shared by the runner and the MPI coordinator (app/mpi/).
+// when quiet. Drawn by app/run.cpp from the engine's progress callback, for
+// runs on this process and across MPI ranks alike.
 #pragma once
 
 #include <unistd.h>

@@ -8,5 +8,5 @@ if(NAVMC_MPI)
   # navmc_mpi: the MPI process (rank 0 runs the command, the others serve trials) and its Scheduler.
   add_library(navmc_mpi distributed.cpp)
   add_library(navmc::mpi ALIAS navmc_mpi)
-  target_link_libraries(navmc_mpi PUBLIC navmc::engine PRIVATE navmc_record_codec MPI::MPI_CXX navmc_options)
+  target_link_libraries(navmc_mpi PUBLIC navmc::engine PRIVATE navmc_record_codec navmc::analysis_io MPI::MPI_CXX navmc_options)
 endif()

@@ -35,6 +35,7 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/io/temp_file.hpp"
 #include "engine/trial.hpp"
 #include "mpi/record_codec.hpp"
 #include "sim/trajectory/trajectory.hpp"
@@ -167,8 +168,8 @@ std::int64_t block_for(int threads, std::size_t rec_bytes) {
 // stops a job (a dead rank, Ctrl-C on mpirun, scancel) rank 0 gets SIGTERM and
 // may be gone a moment later (SIGKILL after a second; sooner when mpirun exits
 // and the rank loses its daemon), too soon to rely on unwinding. The files are
-// found as this process's open files named "*.tmp.<pid>", the one naming of
-// every temporary navmc writes (h5::AtomicFile, the sweep's partial copies).
+// found as this process's open files ending in analysis::io::temp_suffix(),
+// the one naming of every temporary navmc writes (analysis/io/temp_file.hpp).
 constexpr int kMaxTemps = 8;
 char g_temps[kMaxTemps][4096];
 volatile std::sig_atomic_t g_temp_count = 0;
@@ -189,7 +190,7 @@ extern "C" void on_stop_signal(int) {
 
 void arm_temp_removal() {
   g_temp_count = 0;
-  const std::string suffix = ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+  const std::string suffix = analysis::io::temp_suffix();
   int n = 0;
   if (DIR* d = ::opendir("/proc/self/fd")) {
     while (const dirent* e = ::readdir(d)) {

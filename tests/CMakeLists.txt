@@ -33,9 +33,11 @@ navmc_test(test_trajectory SOURCES sim/test_trajectory.cpp sim/test_trajectory_r
   LIBS navmc::sim)
 
 # ---- analysis/: statistics, HDF5 layout, plotting script
+# test_h5 reads files with the HDF5 C API as an independent check of the wrapper.
 navmc_test(test_analysis
-  SOURCES analysis/test_chi_square.cpp analysis/test_ensemble.cpp analysis/test_h5.cpp analysis/test_plot.cpp
-  LIBS navmc::analysis navmc::analysis_io)
+  SOURCES analysis/test_chi_square.cpp analysis/test_epoch_statistics.cpp analysis/test_ensemble.cpp
+          analysis/test_checks.cpp analysis/test_h5.cpp analysis/test_plot.cpp
+  LIBS navmc::analysis navmc::analysis_io hdf5::hdf5)
 # The user-facing example links navmc::analysis alone: the consistency API needs
 # nothing else from navmc.
 navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cpp LIBS navmc::analysis)
@@ -72,7 +74,7 @@ set_tests_properties(install_package PROPERTIES TIMEOUT 300)
 
 # ---- reliability: navmc as a process under interrupts, write failures and
 # divergence; the fuzz target's regressions replayed in every build.
-navmc_test(test_reliability SOURCES reliability/test_reliability.cpp LIBS navmc::analysis_io)
+navmc_test(test_reliability SOURCES reliability/test_reliability.cpp LIBS navmc::analysis_io hdf5::hdf5)
 target_compile_definitions(test_reliability PRIVATE NAVMC_BINARY="$<TARGET_FILE:navmc>")
 add_dependencies(test_reliability navmc)
 # The fuzz target without libFuzzer: replays every regression, the seeds, the
