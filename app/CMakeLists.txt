@@ -16,6 +16,7 @@ target_link_libraries(navmc_config PUBLIC navmc::sim yaml-cpp PRIVATE $<BUILD_IN
 add_library(navmc_cli
   scenario.cpp
   effective.cpp
+  lint.cpp
   check_report.cpp
   run.cpp
   commands.cpp

@@ -15,6 +15,7 @@
 #include "analysis/metrics/checks.hpp"
 #include "app/check_report.hpp"
 #include "app/config/checks_config.hpp"
+#include "app/lint.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #ifdef NAVMC_MPI
@@ -76,6 +77,11 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
   std::printf("  results: %s\n", out.string().c_str());
 }
 
+// The model lint (lint.hpp) on stderr: one warning line per mismatched term.
+void print_mismatches(const Scenario& s) {
+  for (const std::string& line : model_mismatches(s)) std::fprintf(stderr, "navmc: warning: %s\n", line.c_str());
+}
+
 }  // namespace
 
 void error_line(std::string msg) {
@@ -101,6 +107,7 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& set) 
     if (s.has_checks) validate_checks(s.checks, make_layout(s));
     (void)sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);  // trajectory errors too
     std::cout << describe(s);
+    print_mismatches(s);
     std::cout << "# OK: " << scenario << " is valid\n";
     return kExitOk;
   } catch (const ConfigError& e) {
@@ -126,6 +133,7 @@ int cmd_run(const RunCommand& c) {
     error_line(e.what());
     return kExitBadInput;
   }
+  if (!c.quiet) print_mismatches(s);
   try {
     std::optional<analysis::h5::AtomicFile> file;
     try {

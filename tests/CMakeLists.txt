@@ -55,6 +55,7 @@ navmc_test(test_sensors_config SOURCES app/test_sensors_config.cpp LIBS navmc::c
 navmc_test(test_trajectory_config SOURCES app/test_trajectory_config.cpp LIBS navmc::config)
 navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::cli)
 navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::cli)
+navmc_test(test_lint SOURCES app/test_lint.cpp LIBS navmc::cli)
 # Consistency gate: parsing and evaluation, then the real binary.
 navmc_test(test_checks SOURCES app/test_checks.cpp LIBS navmc::cli)
 add_test(NAME check_gate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/check_gate.sh $<TARGET_FILE:navmc>
