@@ -119,6 +119,8 @@ def time_axis(t):
     return t, "time [s]", 1.0
 
 
+# The groups, their units and axes come from the file (/errors/<name>, written
+# from engine/error_groups.hpp); default_axes only serves files without axes.
 def default_axes(name, dim):
     if dim == 3 and name.endswith("_ned"):
         return ["N", "E", "D"]
