@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "app/config/filter_words.hpp"
 #include "app/display_units.hpp"
 #include "app/scenario.hpp"
 
@@ -73,16 +74,11 @@ void initial(std::ostream& os, const std::string& ind, const InitialErrorSpec& e
      << "}\n";
 }
 
-const char* name_of(nav::Architecture a) { return a == nav::Architecture::closed_loop ? "closed_loop" : "open_loop"; }
-const char* name_of(nav::StateSet s) {
-  return s == nav::StateSet::biases ? "biases" : (s == nav::StateSet::scale_factors ? "scale_factors" : "cross_couplings");
-}
-const char* name_of(nav::Discretization d) {
-  return d == nav::Discretization::first_order ? "first_order"
-                                               : (d == nav::Discretization::trapezoidal ? "trapezoidal" : "van_loan");
-}
-const char* name_of(nav::GravityGradient g) { return g == nav::GravityGradient::full ? "full" : "radial"; }
-const char* name_of(nav::BiasModel b) { return b == nav::BiasModel::random_walk ? "random_walk" : "gauss_markov"; }
+std::string name_of(nav::Architecture v) { return std::string(words::text_of(v)); }
+std::string name_of(nav::StateSet v) { return std::string(words::text_of(v)); }
+std::string name_of(nav::Discretization v) { return std::string(words::text_of(v)); }
+std::string name_of(nav::GravityGradient v) { return std::string(words::text_of(v)); }
+std::string name_of(nav::BiasModel v) { return std::string(words::text_of(v)); }
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/config/filter_words.hpp"
 #include "app/display_units.hpp"
 
 namespace navmc::app {
@@ -41,9 +42,7 @@ std::string believes_less(const std::string& model_key, const std::string& model
          "): expect overconfidence";
 }
 
-const char* states_name(nav::StateSet s) {
-  return s == nav::StateSet::biases ? "biases" : (s == nav::StateSet::scale_factors ? "scale_factors" : "cross_couplings");
-}
+std::string states_name(nav::StateSet s) { return std::string(words::text_of(s)); }
 
 void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M, const TriadUnits& u,
            const FilterSpec& f, std::vector<std::string>& out) {

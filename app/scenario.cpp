@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/config/checks_config.hpp"
+#include "app/config/filter_words.hpp"
 #include "app/config/sensors_config.hpp"
 #include "app/config/trajectory_config.hpp"
 
@@ -128,6 +129,17 @@ InitialErrorSpec parse_initial_errors(const std::optional<Node>& n) {
   one("velocity", dims::velocity, s.velocity_sigma, s.velocity_value);
   one("position", dims::length, s.position_sigma, s.position_value);
   return s;
+}
+
+// The value of an enumerated key from its table of words (filter_words.hpp).
+template <class E, std::size_t K>
+E choose(const Node& n, const words::Word<E> (&table)[K]) {
+  std::vector<std::string_view> texts;
+  for (const auto& w : table) texts.push_back(w.text);
+  const std::string s = n.choice(texts);
+  for (const auto& w : table)
+    if (s == w.text) return w.value;
+  return table[0].value;  // not reached: choice() accepts only the words of the table
 }
 
 std::int64_t ratio(double rate_hi, double rate_lo, const Node& n, const char* what) {
@@ -258,25 +270,11 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
                 "use_velocity", "gate", "model"});
   FilterSpec& fs_ = s.filter;
   nav::FilterOptions& fo = fs_.options;
-  if (auto a = f.get("architecture"))
-    fo.architecture =
-        a->choice({"closed_loop", "open_loop"}) == "closed_loop" ? nav::Architecture::closed_loop : nav::Architecture::open_loop;
-  if (auto st = f.get("states")) {
-    const std::string v = st->choice({"biases", "scale_factors", "cross_couplings"});
-    fo.states = v == "biases" ? nav::StateSet::biases
-                               : (v == "scale_factors" ? nav::StateSet::scale_factors : nav::StateSet::cross_couplings);
-  }
-  if (auto d = f.get("discretization")) {
-    const std::string v = d->choice({"first_order", "trapezoidal", "van_loan"});
-    fo.discretization = v == "first_order" ? nav::Discretization::first_order
-                                            : (v == "trapezoidal" ? nav::Discretization::trapezoidal
-                                                                  : nav::Discretization::van_loan);
-  }
-  if (auto g = f.get("gravity_gradient"))
-    fo.gravity_gradient = g->choice({"full", "radial"}) == "full" ? nav::GravityGradient::full : nav::GravityGradient::radial;
-  if (auto b = f.get("bias_model"))
-    fs_.bias_model =
-        b->choice({"random_walk", "gauss_markov"}) == "random_walk" ? nav::BiasModel::random_walk : nav::BiasModel::gauss_markov;
+  if (auto a = f.get("architecture")) fo.architecture = choose(*a, words::kArchitecture);
+  if (auto st = f.get("states")) fo.states = choose(*st, words::kStates);
+  if (auto d = f.get("discretization")) fo.discretization = choose(*d, words::kDiscretization);
+  if (auto g = f.get("gravity_gradient")) fo.gravity_gradient = choose(*g, words::kGravityGradient);
+  if (auto b = f.get("bias_model")) fs_.bias_model = choose(*b, words::kBiasModel);
   if (auto c = f.get("covariance_interval")) {
     const std::int64_t k = c->integer();
     if (k < 1 || k > 1000) c->fail("covariance_interval must be between 1 and 1000 IMU steps");

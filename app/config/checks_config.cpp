@@ -7,6 +7,7 @@
 #include <string_view>
 #include <utility>
 
+#include "app/config/filter_words.hpp"
 #include "app/config/units.hpp"
 #include "engine/error_groups.hpp"
 
@@ -47,15 +48,9 @@ std::vector<std::string> component_labels(const ErrorGroupInfo& g) {
 // Why a run may lack the group: "estimated only with filter.states: <the state
 // sets that estimate it>", or "" when every filter estimates it.
 std::string absent_hint(const ErrorGroupInfo& g) {
-  // The values of filter.states, smallest first.
-  constexpr std::pair<nav::StateSet, std::string_view> kStateSets[] = {
-      {nav::StateSet::biases, "biases"},
-      {nav::StateSet::scale_factors, "scale_factors"},
-      {nav::StateSet::cross_couplings, "cross_couplings"},
-  };
   std::string sets;
   bool every = true;
-  for (const auto& [states, name] : kStateSets) {
+  for (const auto& [states, name] : words::kStates) {  // smallest first
     if (engine::recorded(g.group, states))
       sets += (sets.empty() ? "" : " or ") + std::string(name);
     else

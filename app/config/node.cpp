@@ -351,6 +351,10 @@ Eigen::Matrix3d Node::matrix3(const Dim& d) const {
 }
 
 std::string Node::choice(std::initializer_list<std::string_view> choices) const {
+  return choice(std::vector<std::string_view>(choices));
+}
+
+std::string Node::choice(const std::vector<std::string_view>& choices) const {
   const std::string s = string();
   std::vector<std::string> all;
   for (auto c : choices) {

@@ -101,6 +101,7 @@ class Node {
   Eigen::Matrix3d matrix3(const Dim& d) const;
   /// One of the given words; error lists the choices.
   std::string choice(std::initializer_list<std::string_view> choices) const;
+  std::string choice(const std::vector<std::string_view>& choices) const;
 
  private:
   TreePtr t_;

@@ -1,0 +1,45 @@
+// The words of the filter's enumerated keys (filter.architecture, .states,
+// .discretization, .gravity_gradient, .bias_model): one table per key, read by
+// the loader (scenario.cpp), printed by `navmc check` (effective.cpp) and
+// quoted by the lint and the checks, so a word is spelled in one place.
+#pragma once
+
+#include <string_view>
+
+#include "nav/filter/ins_gnss_filter.hpp"
+
+namespace navmc::app::words {
+
+template <class E>
+struct Word {
+  E value;
+  std::string_view text;
+};
+
+inline constexpr Word<nav::Architecture> kArchitecture[] = {{nav::Architecture::closed_loop, "closed_loop"},
+                                                            {nav::Architecture::open_loop, "open_loop"}};
+inline constexpr Word<nav::StateSet> kStates[] = {{nav::StateSet::biases, "biases"},
+                                                  {nav::StateSet::scale_factors, "scale_factors"},
+                                                  {nav::StateSet::cross_couplings, "cross_couplings"}};
+inline constexpr Word<nav::Discretization> kDiscretization[] = {{nav::Discretization::first_order, "first_order"},
+                                                                {nav::Discretization::trapezoidal, "trapezoidal"},
+                                                                {nav::Discretization::van_loan, "van_loan"}};
+inline constexpr Word<nav::GravityGradient> kGravityGradient[] = {{nav::GravityGradient::full, "full"},
+                                                                  {nav::GravityGradient::radial, "radial"}};
+inline constexpr Word<nav::BiasModel> kBiasModel[] = {{nav::BiasModel::random_walk, "random_walk"},
+                                                      {nav::BiasModel::gauss_markov, "gauss_markov"}};
+
+/// The word of a value (every value of the enums above has one).
+template <class E, std::size_t K>
+constexpr std::string_view text_of(E value, const Word<E> (&table)[K]) {
+  for (const Word<E>& w : table)
+    if (w.value == value) return w.text;
+  return {};
+}
+inline std::string_view text_of(nav::Architecture v) { return text_of(v, kArchitecture); }
+inline std::string_view text_of(nav::StateSet v) { return text_of(v, kStates); }
+inline std::string_view text_of(nav::Discretization v) { return text_of(v, kDiscretization); }
+inline std::string_view text_of(nav::GravityGradient v) { return text_of(v, kGravityGradient); }
+inline std::string_view text_of(nav::BiasModel v) { return text_of(v, kBiasModel); }
+
+}  // namespace navmc::app::words
