@@ -118,6 +118,18 @@ TEST(Beliefs, GaussMarkovBiasStateAndGate) {
   EXPECT_NEAR(b.config.gate_threshold, 16.266, 1e-3);
 }
 
+TEST(Beliefs, GateDofIsThatOfTheFusedInnovation) {
+  // use_velocity asks for velocity, but a receiver without it gives a
+  // position-only (3-dof) innovation, and the gate tests that one.
+  const app::Scenario s =
+      app::load_scenario(scenario("default.yaml"), {"gnss.velocity=false", "filter.gate.probability=0.999"});
+  const engine::FilterBeliefs b = engine::make_beliefs(s);
+  EXPECT_TRUE(s.filter.use_velocity);
+  EXPECT_FALSE(b.fuse_velocity);
+  EXPECT_EQ(b.measurement_dim, 3);
+  EXPECT_NEAR(b.config.gate_threshold, 16.266, 1e-3);  // chi-square(3), not chi-square(6) (27.877)
+}
+
 TEST(Beliefs, InitialCovarianceRotatesNedToEcef) {
   engine::PriorVariances p;
   p.attitude_ned = {1e-6, 2e-6, 3e-6};
