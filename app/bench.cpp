@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/config/filter_words.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "nav/core/cpu.hpp"
@@ -288,9 +289,7 @@ int cmd_bench(const BenchCommand& c) {
   std::printf("  machine: %s, %ld cores online; build %s\n", machine.c_str(), cores, build_flavour().c_str());
   std::printf("  scenario: %s (%s), %.0f s at %.0f Hz = %lld trial-epochs per trial; discretization %s\n",
               base.name.c_str(), scenario.c_str(), base.duration, base.imu.rate_hz, static_cast<long long>(steps),
-              base.filter.options.discretization == nav::Discretization::first_order   ? "first_order"
-              : base.filter.options.discretization == nav::Discretization::trapezoidal ? "trapezoidal"
-                                                                                : "van_loan");
+              std::string(words::text_of(base.filter.options.discretization)).c_str());
   std::printf("  truth (shared by all trials): %.0f ns per epoch, generated once\n", truth_ns);
   std::printf("  each point: best of %d runs of %d trials per thread; per core = wall x threads / trial-epochs\n\n",
               c.repeats, c.trials_per_thread);

@@ -74,11 +74,6 @@ void initial(std::ostream& os, const std::string& ind, const InitialErrorSpec& e
      << "}\n";
 }
 
-std::string name_of(nav::Architecture v) { return std::string(words::text_of(v)); }
-std::string name_of(nav::StateSet v) { return std::string(words::text_of(v)); }
-std::string name_of(nav::Discretization v) { return std::string(words::text_of(v)); }
-std::string name_of(nav::GravityGradient v) { return std::string(words::text_of(v)); }
-std::string name_of(nav::BiasModel v) { return std::string(words::text_of(v)); }
 
 }  // namespace
 
@@ -106,11 +101,11 @@ std::string describe_effective(const Scenario& s) {
   initial(os, "  ", s.initial_errors);
   const FilterSpec& f = s.filter;
   os << "filter:\n"
-     << "  architecture: " << name_of(f.options.architecture) << "\n"
-     << "  states: " << name_of(f.options.states) << "  # " << nav::state_count(f.options.states) << " states\n"
-     << "  discretization: " << name_of(f.options.discretization) << "\n"
-     << "  gravity_gradient: " << name_of(f.options.gravity_gradient) << "\n"
-     << "  bias_model: " << name_of(f.bias_model) << "\n"
+     << "  architecture: " << words::text_of(f.options.architecture) << "\n"
+     << "  states: " << words::text_of(f.options.states) << "  # " << nav::state_count(f.options.states) << " states\n"
+     << "  discretization: " << words::text_of(f.options.discretization) << "\n"
+     << "  gravity_gradient: " << words::text_of(f.options.gravity_gradient) << "\n"
+     << "  bias_model: " << words::text_of(f.bias_model) << "\n"
      << "  covariance_interval: " << f.options.covariance_interval << "\n"
      << "  use_velocity: " << yes(f.use_velocity) << "\n"
      << (f.gate_probability > 0.0 ? "  gate: {probability: " + q(f.gate_probability, 1.0, "") + "}\n"

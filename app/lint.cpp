@@ -42,8 +42,6 @@ std::string believes_less(const std::string& model_key, const std::string& model
          "): expect overconfidence";
 }
 
-std::string states_name(nav::StateSet s) { return std::string(words::text_of(s)); }
-
 void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M, const TriadUnits& u,
            const FilterSpec& f, std::vector<std::string>& out) {
   const std::string key = std::string("imu.") + name;
@@ -74,7 +72,7 @@ void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M,
   if ((rms(T.scale_factor).array() > 0.0).any()) {
     if (n < nav::state_count(nav::StateSet::scale_factors))
       out.push_back(key + ".scale_factor: in the truth (1-sigma " + vec(rms(T.scale_factor), 1e-6, "ppm") +
-                    "), not in the filter (filter.states: " + states_name(f.options.states) + "): expect overconfidence " +
+                    "), not in the filter (filter.states: " + std::string(words::text_of(f.options.states)) + "): expect overconfidence " +
                     (accel ? "under acceleration and at rest (the scale factor times g acts as an unmodelled bias)"
                            : "in turns"));
     else if (less(rms(M.scale_factor), rms(T.scale_factor)))
@@ -85,7 +83,7 @@ void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M,
   if (cc > 0.0) {
     if (n < nav::state_count(nav::StateSet::cross_couplings))
       out.push_back(key + ".cross_coupling: in the truth (largest 1-sigma " + num(cc, 1e-6, "ppm") +
-                    "), not in the filter (filter.states: " + states_name(f.options.states) + "): expect overconfidence " +
+                    "), not in the filter (filter.states: " + std::string(words::text_of(f.options.states)) + "): expect overconfidence " +
                     (accel ? "under acceleration and at rest (cross-coupling times g acts as an unmodelled bias)"
                            : "in turns"));
     else if (less(rms(M.cross_coupling).maxCoeff(), cc))

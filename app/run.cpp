@@ -14,8 +14,7 @@ void set_scheduler(const engine::Scheduler* scheduler) { g_scheduler = scheduler
 RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt) {
   engine::RunOptions eo = opt;
   if (!eo.scheduler) eo.scheduler = g_scheduler;
-  const std::int64_t count = opt.trial_count >= 0 ? opt.trial_count : s.trials;
-  Progress progress(count, opt.quiet, opt.progress_label + (eo.scheduler ? eo.scheduler->where() : std::string()));
+  Progress progress(engine::trial_count(s, eo), opt.quiet, opt.progress_label + (eo.scheduler ? eo.scheduler->where() : std::string()));
   eo.on_progress = [&progress](std::int64_t done) { progress.update(done); };
   if (!opt.quiet)
     eo.on_diverged = [](std::int64_t trial, int epoch, double t) {

@@ -65,13 +65,15 @@ nav::ImuNoiseModel imu_noise_model(const FilterSpec& f) {
   return n;
 }
 
+bool fuses_velocity(const Scenario& s) { return s.filter.use_velocity && s.gnss.velocity; }
+
 FilterBeliefs make_beliefs(const Scenario& s) {
   const FilterSpec& f = s.filter;
   FilterBeliefs b;
   static_cast<nav::FilterOptions&>(b.config) = f.options;
   b.config.imu = imu_noise_model(f);
   b.config.lever_arm_b = f.model_gnss.lever_arm_b;
-  b.fuse_velocity = f.use_velocity && s.gnss.velocity;
+  b.fuse_velocity = fuses_velocity(s);
   b.measurement_dim = b.fuse_velocity ? 6 : 3;
   // The gate's dof is that of the innovation it tests.
   b.config.gate_threshold = f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, b.measurement_dim) : 0.0;

@@ -49,6 +49,10 @@ struct FilterBeliefs {
   int measurement_dim = 3;     // 3 (position) or 6 (position and velocity)
 };
 
+/// True when the filter fuses GNSS velocity: it asks for it (filter.use_velocity)
+/// and the receiver reports it (gnss.velocity). The innovation then has 6 dof, else 3.
+bool fuses_velocity(const Scenario& s);
+
 /// The beliefs of the scenario's filter. Pure: the same scenario gives the same bits.
 FilterBeliefs make_beliefs(const Scenario& s);
 

@@ -9,6 +9,10 @@
 
 namespace navmc::engine {
 
+std::int64_t trial_count(const Scenario& s, const RunOptions& opt) {
+  return opt.trial_count >= 0 ? opt.trial_count : s.trials;
+}
+
 int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 void run_block(const TrialContext& ctx, std::int64_t first, std::int64_t n, analysis::TrialRecord* const* recs,
@@ -27,7 +31,7 @@ void run_block(const TrialContext& ctx, std::int64_t first, std::int64_t n, anal
 
 OrderedReduction::OrderedReduction(const TrialContext& ctx, const RunOptions& opt, RunResult& out)
     : ctx_(ctx), opt_(opt), out_(out), first_(opt.first_trial),
-      count_(opt.trial_count >= 0 ? opt.trial_count : ctx.scenario.trials) {}
+      count_(trial_count(ctx.scenario, opt)) {}
 
 OrderedReduction::Outcome OrderedReduction::add(const analysis::TrialRecord& r, const std::string& failure) {
   const std::int64_t trial = first_ + out_.trials_done;

@@ -52,6 +52,9 @@ struct RunResult {
   double seconds = 0.0;               // wall time of the trials
 };
 
+/// Trials a run of the scenario with these options runs (trial_count, or the scenario's).
+std::int64_t trial_count(const Scenario& s, const RunOptions& opt);
+
 /// OpenMP threads a run uses for RunOptions::threads (0: all cores).
 int resolve_threads(int threads);
 

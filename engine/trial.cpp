@@ -296,7 +296,7 @@ analysis::EnsembleLayout make_layout(const Scenario& s) {
             {std::string(kNeesBlockNames[2]), 3},
             {std::string(kNeesBlockNames[3]), n}};
   if (s.gnss.enabled) {
-    L.nis_dof = (s.filter.use_velocity && s.gnss.velocity) ? 6 : 3;
+    L.nis_dof = fuses_velocity(s) ? 6 : 3;
     L.nis_capacity = static_cast<int>(steps / s.steps_per_gnss()) + 1;
   }
   L.validate();
