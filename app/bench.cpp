@@ -143,6 +143,36 @@ bool open_csv(const fs::path& out, std::ofstream& csv) {
   return true;
 }
 
+// The --set overrides of a bench state variant: a filter.states word, then
+// optional "+gauss_markov" (filter.bias_model: gauss_markov) and "+consider"
+// (every eq. (4) term the state set does not estimate, as consider states),
+// e.g. "biases+gauss_markov", "biases+consider".
+std::vector<std::string> variant_overrides(const std::string& variant) {
+  std::vector<std::string> parts;
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t plus = variant.find('+', at);
+    parts.push_back(variant.substr(at, plus == std::string::npos ? std::string::npos : plus - at));
+    if (plus == std::string::npos) break;
+    at = plus + 1;
+  }
+  std::vector<std::string> set{"filter.states=" + parts[0]};
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    if (parts[i] == "gauss_markov") {
+      set.push_back("filter.bias_model=gauss_markov");
+    } else if (parts[i] == "consider") {
+      nav::StateSet states = nav::StateSet::biases;
+      for (const auto& w : words::kStates)
+        if (w.text == parts[0]) states = w.value;
+      set.push_back("filter.consider=" + words::consider_text(~nav::estimated_terms(states) & 7u));
+    } else {
+      throw std::invalid_argument("bench --states " + variant + ": unknown variant '" + parts[i] +
+                                  "' (gauss_markov or consider)");
+    }
+  }
+  return set;
+}
+
 int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std::string& date,
                   const std::string& machine, long cores) {
   std::vector<int> intervals;
@@ -155,7 +185,7 @@ int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std:
   csv << "date,machine,cores,scenario,metric,states,covariance_interval,group,trials,value,unit\n";
   for (const std::string& st : states) {
     std::vector<std::string> set = c.set;
-    set.push_back("filter.states=" + st);
+    for (const std::string& v : variant_overrides(st)) set.push_back(v);
     Scenario s1;
     try {
       std::vector<std::string> set1 = set;
@@ -250,7 +280,9 @@ int cmd_bench(const BenchCommand& c) {
       c.scenario.empty() ? std::string(NAVMC_DEFAULT_SCENARIO_DIR) + "/default.yaml" : c.scenario;
   const std::vector<int> intervals = c.intervals.empty() ? std::vector<int>{1, 10, 20} : c.intervals;
   const std::vector<std::string> states =
-      c.states.empty() ? std::vector<std::string>{"biases", "scale_factors", "cross_couplings"} : c.states;
+      c.states.empty() ? std::vector<std::string>{"biases", "scale_factors", "cross_couplings", "biases+gauss_markov",
+                                                  "biases+consider"}
+                       : c.states;
   const std::vector<long> rss_trials = c.rss_trials.empty() ? std::vector<long>{1000, 10000} : c.rss_trials;
   if (c.trials_per_thread < 1 || c.repeats < 1 || c.max_threads < 1) {
     std::fprintf(stderr, "navmc: error: bench: --trials, --repeats and --threads must be >= 1\n");
@@ -309,7 +341,7 @@ int cmd_bench(const BenchCommand& c) {
   for (const std::string& st : states) {
     for (const int k : intervals) {
       std::vector<std::string> set = c.set;
-      set.push_back("filter.states=" + st);
+      for (const std::string& v : variant_overrides(st)) set.push_back(v);
       set.push_back("filter.covariance_interval=" + std::to_string(k));
       Scenario s;
       try {
@@ -318,7 +350,7 @@ int cmd_bench(const BenchCommand& c) {
         std::fprintf(stderr, "navmc: error: %s\n", e.what());
         return kExitBadInput;
       }
-      const int N = nav::state_count(s.filter.options.states);
+      const int N = nav::state_layout(s.filter.options).size;
       std::vector<Timing> per_thread;
       for (int t = 1; t <= c.max_threads; ++t) {
         Timing tm;

@@ -75,6 +75,14 @@ void initial(std::ostream& os, const std::string& ind, const InitialErrorSpec& e
 }
 
 
+// "21 states" or "42 states: 15 estimated, 27 considered".
+std::string state_summary(const nav::StateLayout& L) {
+  std::string t = std::to_string(L.size) + " states";
+  if (L.considered() > 0)
+    t += ": " + std::to_string(L.estimated) + " estimated, " + std::to_string(L.considered()) + " considered";
+  return t;
+}
+
 }  // namespace
 
 std::string describe_effective(const Scenario& s) {
@@ -102,10 +110,12 @@ std::string describe_effective(const Scenario& s) {
   const FilterSpec& f = s.filter;
   os << "filter:\n"
      << "  architecture: " << words::text_of(f.options.architecture) << "\n"
-     << "  states: " << words::text_of(f.options.states) << "  # " << nav::state_count(f.options.states) << " states\n"
+     << "  states: " << words::text_of(f.options.states) << "  # " << state_summary(nav::state_layout(f.options)) << "\n"
+     << "  consider: " << words::consider_text(f.options.consider) << "\n"
      << "  discretization: " << words::text_of(f.options.discretization) << "\n"
      << "  gravity_gradient: " << words::text_of(f.options.gravity_gradient) << "\n"
-     << "  bias_model: " << words::text_of(f.bias_model) << "\n"
+     << "  bias_model: " << words::text_of(f.options.bias_model)
+     << (f.options.bias_model == nav::BiasModel::gauss_markov ? "  # + 6 Gauss-Markov bias states" : "") << "\n"
      << "  covariance_interval: " << f.options.covariance_interval << "\n"
      << "  use_velocity: " << yes(f.use_velocity) << "\n"
      << (f.gate_probability > 0.0 ? "  gate: {probability: " + q(f.gate_probability, 1.0, "") + "}\n"

@@ -42,6 +42,16 @@ std::string believes_less(const std::string& model_key, const std::string& model
          "): expect overconfidence";
 }
 
+// The filter estimates or considers the term.
+bool in_filter(const FilterSpec& f, unsigned term) {
+  return ((nav::estimated_terms(f.options.states) | f.options.consider) & term) != 0;
+}
+
+std::string states_text(const FilterSpec& f) {
+  return "filter.states: " + std::string(words::text_of(f.options.states)) +
+         ", filter.consider: " + words::consider_text(f.options.consider);
+}
+
 void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M, const TriadUnits& u,
            const FilterSpec& f, std::vector<std::string>& out) {
   const std::string key = std::string("imu.") + name;
@@ -56,7 +66,7 @@ void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M,
       out.push_back(key + ".bias_instability" +
                     believes_less(model + ".bias_instability.sigma", vec(M.bias_instability.sigma, u.bias, u.bias_unit),
                                   vec(Ti.sigma, u.bias, u.bias_unit)));
-    if (f.bias_model == nav::BiasModel::random_walk)
+    if (f.options.bias_model == nav::BiasModel::random_walk)
       out.push_back(key + ".bias_instability: Gauss-Markov in the truth (" + vec(Ti.sigma, u.bias, u.bias_unit) + ", " +
                     num(Ti.correlation_time, 1.0, "s") +
                     "), a random walk of PSD 2 sigma^2 / tau in the filter (filter.bias_model: random_walk): the "
@@ -68,11 +78,10 @@ void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M,
   if (less(M.noise, T.noise))
     out.push_back(key + ".noise" + believes_less(model + ".noise", vec(M.noise, u.noise, u.noise_unit),
                                                  vec(T.noise, u.noise, u.noise_unit)));
-  const int n = nav::state_count(f.options.states);
   if ((rms(T.scale_factor).array() > 0.0).any()) {
-    if (n < nav::state_count(nav::StateSet::scale_factors))
+    if (!in_filter(f, nav::kScaleFactorTerms))
       out.push_back(key + ".scale_factor: in the truth (1-sigma " + vec(rms(T.scale_factor), 1e-6, "ppm") +
-                    "), not in the filter (filter.states: " + std::string(words::text_of(f.options.states)) + "): expect overconfidence " +
+                    "), not in the filter (" + states_text(f) + "): expect overconfidence " +
                     (accel ? "under acceleration and at rest (the scale factor times g acts as an unmodelled bias)"
                            : "in turns"));
     else if (less(rms(M.scale_factor), rms(T.scale_factor)))
@@ -81,9 +90,9 @@ void triad(const char* name, const sim::SensorSpec& T, const sim::SensorSpec& M,
   }
   const double cc = rms(T.cross_coupling).maxCoeff();
   if (cc > 0.0) {
-    if (n < nav::state_count(nav::StateSet::cross_couplings))
+    if (!in_filter(f, nav::kCrossCouplingTerms))
       out.push_back(key + ".cross_coupling: in the truth (largest 1-sigma " + num(cc, 1e-6, "ppm") +
-                    "), not in the filter (filter.states: " + std::string(words::text_of(f.options.states)) + "): expect overconfidence " +
+                    "), not in the filter (" + states_text(f) + "): expect overconfidence " +
                     (accel ? "under acceleration and at rest (cross-coupling times g acts as an unmodelled bias)"
                            : "in turns"));
     else if (less(rms(M.cross_coupling).maxCoeff(), cc))
@@ -108,15 +117,22 @@ std::vector<std::string> model_mismatches(const Scenario& s) {
   const FilterSpec& f = s.filter;
   triad("accel", s.imu.accel, f.model_imu.accel, kAccelUnits, f, out);
   triad("gyro", s.imu.gyro, f.model_imu.gyro, kGyroUnits, f, out);
-  // G_g: no state set carries it. Its largest row norm times g is the gyro
-  // bias it makes at rest in the worst orientation.
+  // G_g, unless estimated or considered. Its largest row norm times g is the
+  // gyro bias it makes at rest in the worst orientation.
   const Matrix3d G = rms(s.imu.gyro.g_sensitivity);
   if (G.maxCoeff() > 0.0) {
     const double at_rest = G.rowwise().norm().maxCoeff() * kG0;
-    out.push_back("imu.gyro.g_sensitivity: in the truth (largest 1-sigma " +
-                  num(G.maxCoeff(), kDeg / 3600.0 / kG0, "deg/h/g") +
-                  "), in no filter: at rest it acts as a gyro bias of up to " + num(at_rest, kDeg / 3600.0, "deg/h") +
-                  " outside the filter's bias prior; expect overconfidence");
+    if (!in_filter(f, nav::kGSensitivityTerms))
+      out.push_back("imu.gyro.g_sensitivity: in the truth (largest 1-sigma " +
+                    num(G.maxCoeff(), kDeg / 3600.0 / kG0, "deg/h/g") + "), not in the filter (" + states_text(f) +
+                    "): at rest it acts as a gyro bias of up to " + num(at_rest, kDeg / 3600.0, "deg/h") +
+                    " outside the filter's bias prior; expect overconfidence");
+    else if (less(rms(f.model_imu.gyro.g_sensitivity).maxCoeff(), G.maxCoeff()))
+      out.push_back("imu.gyro.g_sensitivity" +
+                    believes_less("filter.model.imu.gyro.g_sensitivity",
+                                  num(rms(f.model_imu.gyro.g_sensitivity).maxCoeff(), kDeg / 3600.0 / kG0, "deg/h/g"),
+                                  num(G.maxCoeff(), kDeg / 3600.0 / kG0, "deg/h/g")) +
+                    " (largest element)");
   }
   if (s.gnss.enabled) {
     const sim::GnssSpec &T = s.gnss, &M = f.model_gnss;

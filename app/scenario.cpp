@@ -266,15 +266,34 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
 
   // filter
   const Node f = root["filter"];
-  f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "covariance_interval",
-                "use_velocity", "gate", "model"});
+  f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "consider",
+                "covariance_interval", "use_velocity", "gate", "model"});
   FilterSpec& fs_ = s.filter;
   nav::FilterOptions& fo = fs_.options;
   if (auto a = f.get("architecture")) fo.architecture = choose(*a, words::kArchitecture);
   if (auto st = f.get("states")) fo.states = choose(*st, words::kStates);
   if (auto d = f.get("discretization")) fo.discretization = choose(*d, words::kDiscretization);
   if (auto g = f.get("gravity_gradient")) fo.gravity_gradient = choose(*g, words::kGravityGradient);
-  if (auto b = f.get("bias_model")) fs_.bias_model = choose(*b, words::kBiasModel);
+  if (auto b = f.get("bias_model")) fo.bias_model = choose(*b, words::kBiasModel);
+  if (auto c = f.get("consider")) {
+    // filter.consider: [scale_factors, cross_couplings, g_sensitivity] (a list, or one word)
+    fo.consider = nav::kNoTerms;
+    auto add = [&](const Node& item) {
+      const unsigned term = choose(item, words::kConsiderTerms);
+      if (term & nav::estimated_terms(fo.states))
+        item.fail(std::string(words::text_of(term, words::kConsiderTerms)) + " is estimated by filter.states: " +
+                  std::string(words::text_of(fo.states)) + "; a term is estimated or considered, not both");
+      fo.consider |= term;
+    };
+    if (c->is_sequence()) {
+      for (std::size_t i = 0; i < c->size(); ++i) add(c->at(i));
+    } else if (!c->is_null()) {
+      add(*c);
+    }
+  }
+  if (fo.discretization == nav::Discretization::van_loan && nav::state_layout(fo).size > 33)
+    f["discretization"].fail("van_loan is available up to 33 states (this filter has " +
+                             std::to_string(nav::state_layout(fo).size) + "); use trapezoidal");
   if (auto c = f.get("covariance_interval")) {
     const std::int64_t k = c->integer();
     if (k < 1 || k > 1000) c->fail("covariance_interval must be between 1 and 1000 IMU steps");
@@ -294,16 +313,6 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
     model["imu"].fail("the filter's IMU rate must equal the IMU's rate");
   if (s.gnss.enabled && !gnss_node) root.fail("gnss is enabled but has no settings");
-  // A single first-order Gauss-Markov state decays to zero mean: it cannot
-  // carry a constant turn-on bias, and a filter that models one so is
-  // overconfident (measured: mean NIS 35 with tactical-grade turn-on biases).
-  if (fs_.bias_model == nav::BiasModel::gauss_markov) {
-    for (const sim::SensorSpec* t : std::initializer_list<const sim::SensorSpec*>{&fs_.model_imu.accel, &fs_.model_imu.gyro})
-      if ((t->bias.sigma.array() != 0.0).any() || (t->bias.value.array() != 0.0).any())
-        f["bias_model"].fail(std::string("gauss_markov cannot model the turn-on bias of filter.model.imu.") +
-                             (t == &fs_.model_imu.accel ? "accel" : "gyro") +
-                             ".bias (a decaying state loses it); use random_walk or set that bias to 0");
-  }
   if (auto c = root.get("checks")) {
     s.checks = parse_checks(*c);
     s.has_checks = true;
@@ -318,7 +327,10 @@ std::string describe(const Scenario& s) {
      << format_si(s.imu.rate_hz, dims::frequency) << ", " << s.trials << " trials, seed " << s.seed << "\n"
      << "# statistics every " << s.steps_per_output() << " IMU steps";
   if (s.gnss.enabled) os << ", GNSS every " << s.steps_per_gnss() << " IMU steps";
-  os << "\n# filter: " << nav::state_count(s.filter.options.states) << " states\n"
+  const nav::StateLayout L = nav::state_layout(s.filter.options);
+  os << "\n# filter: " << L.size << " states";
+  if (L.considered() > 0) os << " (" << L.estimated << " estimated, " << L.considered() << " considered)";
+  os << "\n"
      << "# values below are as written (units as given); SI inside\n"
      << s.resolved_yaml;
   if (!s.resolved_yaml.empty() && s.resolved_yaml.back() != '\n') os << "\n";

@@ -17,10 +17,13 @@ Vector3d prior_var(const Vector3d& sigma, const Vector3d& value, double floor) {
   return (sq(sigma) + sq(value)).cwiseMax(floor);
 }
 
-// Turn-on bias (value + sigma n) plus the in-run Gauss-Markov instability at
-// its steady state: the bias a trial starts with.
-Vector3d bias_var(const sim::SensorSpec& t, double floor) {
-  return (sq(t.bias.sigma) + sq(t.bias.value) + sq(t.bias_instability.sigma)).cwiseMax(floor);
+// Turn-on bias (value + sigma n), plus the in-run Gauss-Markov instability at
+// its steady state when no Gauss-Markov state carries it: the bias a trial
+// starts with, as far as the bias state is concerned.
+Vector3d bias_var(const sim::SensorSpec& t, bool gm_states, double floor) {
+  Vector3d v = sq(t.bias.sigma) + sq(t.bias.value);
+  if (!gm_states) v += sq(t.bias_instability.sigma);
+  return v.cwiseMax(floor);
 }
 
 Eigen::Matrix<double, 6, 1> cross_var(const sim::MatrixTerm& t) {
@@ -32,23 +35,30 @@ Eigen::Matrix<double, 6, 1> cross_var(const sim::MatrixTerm& t) {
   return v;
 }
 
-// One sensor's bias-state model. Gauss-Markov: a first-order state with the
-// configured correlation time whose steady sigma covers the in-run
-// instability (the turn-on part enters P0). Random walk: the bias random walk
-// plus the Gauss-Markov instability approximated by its driving PSD
-// 2 sigma^2 / tau.
-void bias_model(const sim::SensorSpec& t, bool gauss_markov, nav::BiasModel& model, Vector3d& psd, double& tau,
-                Vector3d& gm_sigma) {
-  if (gauss_markov && t.bias_instability.correlation_time > 0.0) {
-    model = nav::BiasModel::gauss_markov;
-    tau = t.bias_instability.correlation_time;
-    gm_sigma = t.bias_instability.sigma;
-    psd = sq(t.random_walk);
-  } else {
-    model = nav::BiasModel::random_walk;
-    psd = sq(t.random_walk);
-    if (t.bias_instability.correlation_time > 0.0)
+Eigen::Matrix<double, 9, 1> matrix_var(const sim::MatrixTerm& t, double floor) {
+  Eigen::Matrix<double, 9, 1> v;
+  for (int k = 0; k < 9; ++k) {
+    const int r = k / 3, c = k % 3;
+    v(k) = std::max(t.sigma(r, c) * t.sigma(r, c) + t.value(r, c) * t.value(r, c), floor);
+  }
+  return v;
+}
+
+// One sensor's bias model. With Gauss-Markov states (filter.bias_model:
+// gauss_markov) the bias state is a random constant driven by the bias random
+// walk, and a Gauss-Markov state per axis with the configured correlation time
+// and steady sigma carries the instability. Without them, the bias state also
+// stands in for the instability with a random walk of PSD 2 sigma^2 / tau
+// (README "The filter": this under-covers some histories of the bias).
+void bias_model(const sim::SensorSpec& t, bool gm_states, Vector3d& psd, double& tau, Vector3d& gm_sigma) {
+  psd = sq(t.random_walk);
+  if (t.bias_instability.correlation_time > 0.0) {
+    if (gm_states) {
+      tau = t.bias_instability.correlation_time;
+      gm_sigma = t.bias_instability.sigma;
+    } else {
       psd += 2.0 * sq(t.bias_instability.sigma) / t.bias_instability.correlation_time;
+    }
   }
 }
 
@@ -59,9 +69,9 @@ nav::ImuNoiseModel imu_noise_model(const FilterSpec& f) {
   nav::ImuNoiseModel n;
   n.accel_noise = m.accel.noise;
   n.gyro_noise = m.gyro.noise;
-  const bool gm = f.bias_model == nav::BiasModel::gauss_markov;
-  bias_model(m.accel, gm, n.accel_bias_model, n.accel_bias_psd, n.accel_bias_tau, n.accel_bias_gm_sigma);
-  bias_model(m.gyro, gm, n.gyro_bias_model, n.gyro_bias_psd, n.gyro_bias_tau, n.gyro_bias_gm_sigma);
+  const bool gm = f.options.bias_model == nav::BiasModel::gauss_markov;
+  bias_model(m.accel, gm, n.accel_bias_psd, n.accel_bias_tau, n.accel_bias_gm_sigma);
+  bias_model(m.gyro, gm, n.gyro_bias_psd, n.gyro_bias_tau, n.gyro_bias_gm_sigma);
   return n;
 }
 
@@ -84,8 +94,12 @@ FilterBeliefs make_beliefs(const Scenario& s) {
   p.attitude_ned = prior_var(ie.attitude_sigma, ie.attitude_value, prior_floor::attitude);
   p.velocity_ned = prior_var(ie.velocity_sigma, ie.velocity_value, prior_floor::velocity);
   p.position_ned = prior_var(ie.position_sigma, ie.position_value, prior_floor::position);
-  p.accel_bias = bias_var(m.accel, prior_floor::accel);
-  p.gyro_bias = bias_var(m.gyro, prior_floor::gyro);
+  const bool gm = f.options.bias_model == nav::BiasModel::gauss_markov;
+  p.accel_bias = bias_var(m.accel, gm, prior_floor::accel);
+  p.gyro_bias = bias_var(m.gyro, gm, prior_floor::gyro);
+  p.accel_gm = sq(b.config.imu.accel_bias_gm_sigma).cwiseMax(prior_floor::accel);
+  p.gyro_gm = sq(b.config.imu.gyro_bias_gm_sigma).cwiseMax(prior_floor::gyro);
+  p.gyro_g_sensitivity = matrix_var(m.gyro.g_sensitivity, prior_floor::g_sensitivity);
   p.accel_scale = prior_var(m.accel.scale_factor.sigma, m.accel.scale_factor.value, prior_floor::scale);
   p.gyro_scale = prior_var(m.gyro.scale_factor.sigma, m.gyro.scale_factor.value, prior_floor::scale);
   p.accel_cross = cross_var(m.accel.cross_coupling);
@@ -104,27 +118,32 @@ Matrix3d ned_to_ecef_covariance(const Matrix3d& C_e_n, const Vector3d& var_ned) 
 }
 
 template <int N>
-Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Matrix3d& C_e_n) {
+Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Matrix3d& C_e_n,
+                                               const nav::StateLayout& L) {
   using Cov = Eigen::Matrix<double, N, N>;
   Cov P = Cov::Zero();
   P.template block<3, 3>(nav::ix::att, nav::ix::att) = ned_to_ecef_covariance(C_e_n, prior.attitude_ned);
   P.template block<3, 3>(nav::ix::vel, nav::ix::vel) = ned_to_ecef_covariance(C_e_n, prior.velocity_ned);
   P.template block<3, 3>(nav::ix::pos, nav::ix::pos) = ned_to_ecef_covariance(C_e_n, prior.position_ned);
-  P.template block<3, 3>(nav::ix::ba, nav::ix::ba) = prior.accel_bias.asDiagonal();
-  P.template block<3, 3>(nav::ix::bg, nav::ix::bg) = prior.gyro_bias.asDiagonal();
-  if constexpr (N >= 21) {
-    P.template block<3, 3>(nav::ix::sa, nav::ix::sa) = prior.accel_scale.asDiagonal();
-    P.template block<3, 3>(nav::ix::sg, nav::ix::sg) = prior.gyro_scale.asDiagonal();
-  }
-  if constexpr (N >= 33) {
-    P.template block<6, 6>(nav::ix::ma, nav::ix::ma) = prior.accel_cross.asDiagonal();
-    P.template block<6, 6>(nav::ix::mg, nav::ix::mg) = prior.gyro_cross.asDiagonal();
-  }
+  auto diag = [&P](int at, const auto& v) {
+    if (at >= 0) P.diagonal().segment(at, v.size()) = v;
+  };
+  diag(nav::ix::ba, prior.accel_bias);
+  diag(nav::ix::bg, prior.gyro_bias);
+  diag(L.gma, prior.accel_gm);
+  diag(L.gmg, prior.gyro_gm);
+  diag(L.sa, prior.accel_scale);
+  diag(L.sg, prior.gyro_scale);
+  diag(L.ma, prior.accel_cross);
+  diag(L.mg, prior.gyro_cross);
+  diag(L.gg, prior.gyro_g_sensitivity);
   return P;
 }
 
-template Eigen::Matrix<double, 15, 15> initial_covariance<15>(const PriorVariances&, const Matrix3d&);
-template Eigen::Matrix<double, 21, 21> initial_covariance<21>(const PriorVariances&, const Matrix3d&);
-template Eigen::Matrix<double, 33, 33> initial_covariance<33>(const PriorVariances&, const Matrix3d&);
+#define NAVMC_BELIEFS_INSTANTIATE(N)                                                                        \
+  template Eigen::Matrix<double, N, N> initial_covariance<N>(const PriorVariances&, const Matrix3d&,      \
+                                                             const nav::StateLayout&);
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_BELIEFS_INSTANTIATE)
+#undef NAVMC_BELIEFS_INSTANTIATE
 
 }  // namespace navmc::engine

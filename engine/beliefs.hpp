@@ -22,6 +22,7 @@ constexpr double position = 1e-6;   // [m^2]       (1 mm)
 constexpr double accel = 1e-16;     // [m^2/s^4]   (1e-8 m/s^2 ~ 1 ng)
 constexpr double gyro = 1e-22;      // [rad^2/s^2] (1e-11 rad/s)
 constexpr double scale = 1e-16;     // [-]         (1e-8)
+constexpr double g_sensitivity = 1e-22;  // [(rad/s)^2/(m/s^2)^2] (1e-11 rad/s per m/s^2)
 }  // namespace prior_floor
 
 /// Diagonal of P0 by state block. Navigation errors in local NED at the
@@ -32,12 +33,15 @@ struct PriorVariances {
   Eigen::Vector3d attitude_ned = Eigen::Vector3d::Zero();  // [rad^2]
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  // [m^2/s^2]
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  // [m^2]
-  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();    // turn-on + in-run [m^2/s^4]
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();    // turn-on (+ in-run without Gauss-Markov states) [m^2/s^4]
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();     // [rad^2/s^2]
+  Eigen::Vector3d accel_gm = Eigen::Vector3d::Zero();      // Gauss-Markov states: steady sigma^2 [m^2/s^4]
+  Eigen::Vector3d gyro_gm = Eigen::Vector3d::Zero();       // [rad^2/s^2]
   Eigen::Vector3d accel_scale = Eigen::Vector3d::Zero();   // [-]
   Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();    // [-]
   Eigen::Matrix<double, 6, 1> accel_cross = Eigen::Matrix<double, 6, 1>::Zero();  // offdiag order of nav::ix [-]
   Eigen::Matrix<double, 6, 1> gyro_cross = Eigen::Matrix<double, 6, 1>::Zero();   // [-]
+  Eigen::Matrix<double, 9, 1> gyro_g_sensitivity = Eigen::Matrix<double, 9, 1>::Zero();  // G_g row-major [(rad/s)^2/(m/s^2)^2]
 };
 
 struct FilterBeliefs {
@@ -63,12 +67,16 @@ nav::ImuNoiseModel imu_noise_model(const FilterSpec& f);
 /// C_e_n^T diag(var_ned) C_e_n.
 Eigen::Matrix3d ned_to_ecef_covariance(const Eigen::Matrix3d& C_e_n, const Eigen::Vector3d& var_ned);
 
-/// P0 of an N-state filter (15, 21, 33) whose navigation errors are NED at C_e_n.
+/// P0 of an N-state filter of layout L whose navigation errors are NED at C_e_n
+/// (diagonal in the sensor states, estimated and considered alike).
 template <int N>
-Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Eigen::Matrix3d& C_e_n);
+Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Eigen::Matrix3d& C_e_n,
+                                               const nav::StateLayout& L = nav::standard_layout(N));
 
-extern template Eigen::Matrix<double, 15, 15> initial_covariance<15>(const PriorVariances&, const Eigen::Matrix3d&);
-extern template Eigen::Matrix<double, 21, 21> initial_covariance<21>(const PriorVariances&, const Eigen::Matrix3d&);
-extern template Eigen::Matrix<double, 33, 33> initial_covariance<33>(const PriorVariances&, const Eigen::Matrix3d&);
+#define NAVMC_BELIEFS_EXTERN(N)                                                                          \
+  extern template Eigen::Matrix<double, N, N> initial_covariance<N>(const PriorVariances&, const Eigen::Matrix3d&, \
+                                                                    const nav::StateLayout&);
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_BELIEFS_EXTERN)
+#undef NAVMC_BELIEFS_EXTERN
 
 }  // namespace navmc::engine

@@ -26,14 +26,16 @@ enum class ErrorGroup : int {
   gyro_scale_factor,
   accel_cross_coupling,
   gyro_cross_coupling,
+  gyro_g_sensitivity,
 };
-inline constexpr int kErrorGroupCount = 9;
+inline constexpr int kErrorGroupCount = 10;
 
 /// What a group's numbers are, for unit parsing and axis names.
-enum class GroupQuantity { length, velocity, angle, acceleration, angular_rate, dimensionless };
-/// Its components: N/E/D (local level), x/y/z (body axes), or the six
-/// off-diagonal elements xy..zy of a cross-coupling matrix.
-enum class GroupAxes { ned, xyz, offdiagonal };
+enum class GroupQuantity { length, velocity, angle, acceleration, angular_rate, dimensionless, g_sensitivity };
+/// Its components: N/E/D (local level), x/y/z (body axes), the six
+/// off-diagonal elements xy..zy of a cross-coupling matrix, or the nine
+/// elements xx..zz of a matrix, row-major.
+enum class GroupAxes { ned, xyz, offdiagonal, matrix };
 
 struct ErrorGroupInfo {
   ErrorGroup group;
@@ -42,30 +44,30 @@ struct ErrorGroupInfo {
   GroupQuantity quantity;
   GroupAxes axes;
   int dim;                      // components
-  nav::StateSet min_states;     // the smallest state set that estimates it
+  unsigned term;                // the nav::SensorTerms it belongs to (kNoTerms: every filter has it)
 };
 
 inline constexpr std::array<ErrorGroupInfo, kErrorGroupCount> kErrorGroups{{
-    {ErrorGroup::position_ned, "position_ned", "m", GroupQuantity::length, GroupAxes::ned, 3, nav::StateSet::biases},
-    {ErrorGroup::velocity_ned, "velocity_ned", "m/s", GroupQuantity::velocity, GroupAxes::ned, 3, nav::StateSet::biases},
-    {ErrorGroup::attitude_ned, "attitude_ned", "rad", GroupQuantity::angle, GroupAxes::ned, 3, nav::StateSet::biases},
+    {ErrorGroup::position_ned, "position_ned", "m", GroupQuantity::length, GroupAxes::ned, 3, nav::kNoTerms},
+    {ErrorGroup::velocity_ned, "velocity_ned", "m/s", GroupQuantity::velocity, GroupAxes::ned, 3, nav::kNoTerms},
+    {ErrorGroup::attitude_ned, "attitude_ned", "rad", GroupQuantity::angle, GroupAxes::ned, 3, nav::kNoTerms},
     {ErrorGroup::accel_bias, "accel_bias", "m/s^2", GroupQuantity::acceleration, GroupAxes::xyz, 3,
-     nav::StateSet::biases},
+     nav::kNoTerms},
     {ErrorGroup::gyro_bias, "gyro_bias", "rad/s", GroupQuantity::angular_rate, GroupAxes::xyz, 3,
-     nav::StateSet::biases},
+     nav::kNoTerms},
     {ErrorGroup::accel_scale_factor, "accel_scale_factor", "1", GroupQuantity::dimensionless, GroupAxes::xyz, 3,
-     nav::StateSet::scale_factors},
+     nav::kScaleFactorTerms},
     {ErrorGroup::gyro_scale_factor, "gyro_scale_factor", "1", GroupQuantity::dimensionless, GroupAxes::xyz, 3,
-     nav::StateSet::scale_factors},
+     nav::kScaleFactorTerms},
     {ErrorGroup::accel_cross_coupling, "accel_cross_coupling", "1", GroupQuantity::dimensionless,
-     GroupAxes::offdiagonal, 6, nav::StateSet::cross_couplings},
+     GroupAxes::offdiagonal, 6, nav::kCrossCouplingTerms},
     {ErrorGroup::gyro_cross_coupling, "gyro_cross_coupling", "1", GroupQuantity::dimensionless,
-     GroupAxes::offdiagonal, 6, nav::StateSet::cross_couplings},
+     GroupAxes::offdiagonal, 6, nav::kCrossCouplingTerms},
+    {ErrorGroup::gyro_g_sensitivity, "gyro_g_sensitivity", "rad*s/m", GroupQuantity::g_sensitivity, GroupAxes::matrix, 9,
+     nav::kGSensitivityTerms},
 }};
 
 constexpr const ErrorGroupInfo& info(ErrorGroup g) { return kErrorGroups[static_cast<std::size_t>(g)]; }
-/// Index of the group in a run's statistics (the groups a run has are a prefix of the table).
-constexpr int index(ErrorGroup g) { return static_cast<int>(g); }
 
 /// The group of a name ("position_ned"), if any.
 constexpr std::optional<ErrorGroup> find_error_group(std::string_view name) {
@@ -74,22 +76,36 @@ constexpr std::optional<ErrorGroup> find_error_group(std::string_view name) {
   return std::nullopt;
 }
 
-/// True when a filter with these states estimates (hence records) the group.
-constexpr bool recorded(ErrorGroup g, nav::StateSet states) {
-  return nav::state_count(states) >= nav::state_count(info(g).min_states);
+/// True when a filter of this layout has states for the group, estimated or
+/// considered (and so records it).
+constexpr bool recorded(ErrorGroup g, const nav::StateLayout& L) {
+  switch (info(g).term) {
+    case nav::kScaleFactorTerms:
+      return L.sa >= 0;
+    case nav::kCrossCouplingTerms:
+      return L.ma >= 0;
+    case nav::kGSensitivityTerms:
+      return L.gg >= 0;
+    default:
+      return true;
+  }
 }
+/// The same for a plain state set.
+constexpr bool recorded(ErrorGroup g, nav::StateSet states) { return recorded(g, nav::state_layout(states)); }
 
 /// Component labels of a group's axes.
-constexpr std::array<std::string_view, 6> axis_labels(GroupAxes a) {
+constexpr std::array<std::string_view, 9> axis_labels(GroupAxes a) {
   switch (a) {
     case GroupAxes::ned:
-      return {"N", "E", "D", "", "", ""};
+      return {"N", "E", "D", "", "", "", "", "", ""};
     case GroupAxes::xyz:
-      return {"x", "y", "z", "", "", ""};
+      return {"x", "y", "z", "", "", "", "", "", ""};
     case GroupAxes::offdiagonal:
+      return {"xy", "xz", "yx", "yz", "zx", "zy", "", "", ""};
+    case GroupAxes::matrix:
       break;
   }
-  return {"xy", "xz", "yx", "yz", "zx", "zy"};
+  return {"xx", "xy", "xz", "yx", "yy", "yz", "zx", "zy", "zz"};
 }
 
 /// The NEES blocks of a run, in order (/consistency/<name>).

@@ -46,7 +46,6 @@ inline nav::FilterOptions scenario_filter_options() {
 /// (turned into the filter's configuration by engine/beliefs.hpp).
 struct FilterSpec {
   nav::FilterOptions options = scenario_filter_options();
-  nav::BiasModel bias_model = nav::BiasModel::random_walk;  // filter.bias_model
   bool use_velocity = true;             // fuse GNSS velocity as well as position
   double gate_probability = 0.0;        // chi-square innovation gate; 0 = off [-]
   sim::ImuSpec model_imu;               // filter.model.imu (defaults to imu: matched)

@@ -1,6 +1,8 @@
 #include "engine/trial.hpp"
 
+#include <array>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -97,6 +99,9 @@ class Trial {
         filter_(make_filter()) {
     rec_.reset();
     rec_.trial = static_cast<int>(trial);
+    int slot = 0;  // the run's groups, in table order (make_layout)
+    for (const ErrorGroupInfo& g : kErrorGroups)
+      slot_[static_cast<std::size_t>(g.group)] = recorded(g.group, filter_.layout()) ? slot++ : -1;
   }
 
   void run(const std::atomic<bool>* stop);
@@ -107,7 +112,8 @@ class Trial {
     const nav::Geodetic g0 = nav::ecef_to_geodetic(truth0.r_eb_e);
     const Matrix3d C_e_n0 = nav::C_e_n(g0.latitude, g0.longitude);
     return Filter(beliefs_.config, draw_initial_ins(s_.initial_errors, truth0, C_e_n0, rng_init_),
-                  initial_covariance<N>(beliefs_.prior, C_e_n0), nav::ImuErrorEstimate{});
+                  initial_covariance<N>(beliefs_.prior, C_e_n0, nav::state_layout(beliefs_.config)),
+                  nav::ImuErrorEstimate{});
   }
   // A GNSS fix at step k, fused with the noise the filter believes (resolved
   // in ECEF at the filter's own position). Returns the NIS.
@@ -117,8 +123,11 @@ class Trial {
   bool record_epoch(std::int64_t k, int epoch);
   // One error group at an epoch: a navigation error resolved in NED with C_n_e...
   void put_ned(ErrorGroup g, int epoch, const Matrix3d& C_n_e, const Vector3d& err_e, int block);
-  // ... or a sensor error in body axes, with the variance of its diagonal block.
-  void put_body(ErrorGroup g, int epoch, const Vector3d& err, int block);
+  // ... or a sensor error in body axes, with the variance of its diagonal
+  // block (of the sum of two blocks when block2 >= 0: bias + Gauss-Markov bias)...
+  void put_body(ErrorGroup g, int epoch, const Vector3d& err, int block, int block2 = -1);
+  // ... or the n elements of a matrix term, states from `block` on.
+  void put_elements(ErrorGroup g, int epoch, const StateVector& eps, int block, int n);
 
   const Scenario& s_;
   const sim::Truth& truth_;
@@ -128,6 +137,7 @@ class Trial {
   sim::ImuSensor imu_;
   sim::GnssReceiver gnss_;
   Filter filter_;
+  std::array<int, kErrorGroupCount> slot_{};  // index of each group in rec_ (-1: not recorded)
 };
 
 template <int N>
@@ -199,17 +209,30 @@ double Trial<N>::gnss_update(std::int64_t k, double t) {
 
 template <int N>
 void Trial<N>::put_ned(ErrorGroup g, int epoch, const Matrix3d& C_n_e, const Vector3d& err_e, int block) {
-  const int i = index(g);
+  const int i = slot_[static_cast<std::size_t>(g)];
   rec_.error[i].row(epoch) = (C_n_e * err_e).transpose();
   rec_.variance[i].row(epoch) =
       (C_n_e * filter_.P().template block<3, 3>(block, block) * C_n_e.transpose()).diagonal().transpose();
 }
 
 template <int N>
-void Trial<N>::put_body(ErrorGroup g, int epoch, const Vector3d& err, int block) {
-  const int i = index(g);
+void Trial<N>::put_body(ErrorGroup g, int epoch, const Vector3d& err, int block, int block2) {
+  const int i = slot_[static_cast<std::size_t>(g)];
+  const Covariance& P = filter_.P();
   rec_.error[i].row(epoch) = err.transpose();
-  rec_.variance[i].row(epoch) = filter_.P().template block<3, 3>(block, block).diagonal().transpose();
+  Vector3d var = P.template block<3, 3>(block, block).diagonal();
+  if (block2 >= 0)  // var(x1 + x2) = P11 + P22 + 2 P12
+    var += P.template block<3, 3>(block2, block2).diagonal() + 2.0 * P.template block<3, 3>(block, block2).diagonal();
+  rec_.variance[i].row(epoch) = var.transpose();
+}
+
+template <int N>
+void Trial<N>::put_elements(ErrorGroup g, int epoch, const StateVector& eps, int block, int n) {
+  const int i = slot_[static_cast<std::size_t>(g)];
+  for (int j = 0; j < n; ++j) {
+    rec_.error[i](epoch, j) = eps(block + j);
+    rec_.variance[i](epoch, j) = filter_.P()(block + j, block + j);
+  }
 }
 
 template <int N>
@@ -227,32 +250,43 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   put_ned(ErrorGroup::velocity_ned, epoch, C_n_e, e.segment<3>(nav::ix::vel), nav::ix::vel);
   put_ned(ErrorGroup::attitude_ned, epoch, C_n_e, e.segment<3>(nav::ix::att), nav::ix::att);
 
-  // Sensor-error estimation errors: total estimate minus the true value.
+  // Sensor-error estimation errors: total estimate minus the true value
+  // (considered states: their estimate is the applied one, zero).
+  const nav::StateLayout& L = filter_.layout();
   const nav::ImuErrorEstimate est = filter_.sensor_estimate();
   const sim::ImuErrors& te = imu_.errors();
   StateVector eps = StateVector::Zero();  // x^ - x_true, filter state convention
   eps.template segment<9>(0) = -e;
-  eps.template segment<3>(nav::ix::ba) = est.b_a - imu_.accel_bias();
-  eps.template segment<3>(nav::ix::bg) = est.b_g - imu_.gyro_bias();
-  put_body(ErrorGroup::accel_bias, epoch, eps.template segment<3>(nav::ix::ba), nav::ix::ba);
-  put_body(ErrorGroup::gyro_bias, epoch, eps.template segment<3>(nav::ix::bg), nav::ix::bg);
-  if constexpr (N >= 21) {
-    eps.template segment<3>(nav::ix::sa) = est.M_a.diagonal() - te.M_a.diagonal();
-    eps.template segment<3>(nav::ix::sg) = est.M_g.diagonal() - te.M_g.diagonal();
-    put_body(ErrorGroup::accel_scale_factor, epoch, eps.template segment<3>(nav::ix::sa), nav::ix::sa);
-    put_body(ErrorGroup::gyro_scale_factor, epoch, eps.template segment<3>(nav::ix::sg), nav::ix::sg);
+  if (L.gma >= 0) {  // the bias state carries all but the Gauss-Markov part
+    eps.template segment<3>(nav::ix::ba) = est.b_a - (imu_.accel_bias() - imu_.accel_gm_bias());
+    eps.template segment<3>(nav::ix::bg) = est.b_g - (imu_.gyro_bias() - imu_.gyro_gm_bias());
+    eps.template segment<3>(L.gma) = est.b_a_gm - imu_.accel_gm_bias();
+    eps.template segment<3>(L.gmg) = est.b_g_gm - imu_.gyro_gm_bias();
+  } else {
+    eps.template segment<3>(nav::ix::ba) = est.b_a - imu_.accel_bias();
+    eps.template segment<3>(nav::ix::bg) = est.b_g - imu_.gyro_bias();
   }
-  if constexpr (N >= 33) {
-    const int ia = index(ErrorGroup::accel_cross_coupling), ig = index(ErrorGroup::gyro_cross_coupling);
+  // The bias groups are the total bias: bias state + Gauss-Markov state.
+  put_body(ErrorGroup::accel_bias, epoch, est.accel_bias() - imu_.accel_bias(), nav::ix::ba, L.gma);
+  put_body(ErrorGroup::gyro_bias, epoch, est.gyro_bias() - imu_.gyro_bias(), nav::ix::bg, L.gmg);
+  if (L.sa >= 0) {
+    eps.template segment<3>(L.sa) = est.M_a.diagonal() - te.M_a.diagonal();
+    eps.template segment<3>(L.sg) = est.M_g.diagonal() - te.M_g.diagonal();
+    put_body(ErrorGroup::accel_scale_factor, epoch, eps.template segment<3>(L.sa), L.sa);
+    put_body(ErrorGroup::gyro_scale_factor, epoch, eps.template segment<3>(L.sg), L.sg);
+  }
+  if (L.ma >= 0) {
     for (int j = 0; j < 6; ++j) {
       const int r = nav::offdiag_row[j], c = nav::offdiag_col[j];
-      eps(nav::ix::ma + j) = est.M_a(r, c) - te.M_a(r, c);
-      eps(nav::ix::mg + j) = est.M_g(r, c) - te.M_g(r, c);
-      rec_.error[ia](epoch, j) = eps(nav::ix::ma + j);
-      rec_.variance[ia](epoch, j) = P(nav::ix::ma + j, nav::ix::ma + j);
-      rec_.error[ig](epoch, j) = eps(nav::ix::mg + j);
-      rec_.variance[ig](epoch, j) = P(nav::ix::mg + j, nav::ix::mg + j);
+      eps(L.ma + j) = est.M_a(r, c) - te.M_a(r, c);
+      eps(L.mg + j) = est.M_g(r, c) - te.M_g(r, c);
     }
+    put_elements(ErrorGroup::accel_cross_coupling, epoch, eps, L.ma, 6);
+    put_elements(ErrorGroup::gyro_cross_coupling, epoch, eps, L.mg, 6);
+  }
+  if (L.gg >= 0) {
+    for (int j = 0; j < 9; ++j) eps(L.gg + j) = est.G_g(j / 3, j % 3) - te.G_g(j / 3, j % 3);
+    put_elements(ErrorGroup::gyro_g_sensitivity, epoch, eps, L.gg, 9);
   }
   // NEES (frame-invariant; computed in ECEF): position, velocity, attitude, full.
   auto nees3 = [&](int block) {
@@ -284,13 +318,14 @@ analysis::EnsembleLayout make_layout(const Scenario& s) {
   const std::int64_t steps = s.imu_steps();
   const std::int64_t every = s.steps_per_output();
   for (std::int64_t k = 0; k <= steps; k += every) L.time.push_back(static_cast<double>(k) / s.imu.rate_hz);
+  const nav::StateLayout states = nav::state_layout(s.filter.options);
   for (const ErrorGroupInfo& g : kErrorGroups) {
-    if (!recorded(g.group, s.filter.options.states)) continue;
+    if (!recorded(g.group, states)) continue;
     const auto labels = axis_labels(g.axes);
     L.groups.push_back({std::string(g.name), std::string(g.unit), g.dim,
                         std::vector<std::string>(labels.begin(), labels.begin() + g.dim)});
   }
-  const int n = nav::state_count(s.filter.options.states);
+  const int n = states.size;
   L.nees = {{std::string(kNeesBlockNames[0]), 3},
             {std::string(kNeesBlockNames[1]), 3},
             {std::string(kNeesBlockNames[2]), 3},
@@ -305,16 +340,16 @@ analysis::EnsembleLayout make_layout(const Scenario& s) {
 
 void run_trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
                const std::atomic<bool>* stop) {
-  switch (ctx.scenario.filter.options.states) {
-    case nav::StateSet::biases:
-      run_trial_n<15>(ctx, trial, rec, stop);
-      break;
-    case nav::StateSet::scale_factors:
-      run_trial_n<21>(ctx, trial, rec, stop);
-      break;
-    case nav::StateSet::cross_couplings:
-      run_trial_n<33>(ctx, trial, rec, stop);
-      break;
+  switch (nav::state_layout(ctx.scenario.filter.options).size) {
+#define NAVMC_TRIAL_CASE(N)                   \
+  case N:                                     \
+    run_trial_n<N>(ctx, trial, rec, stop);    \
+    break;
+    NAVMC_FOR_EACH_STATE_SIZE(NAVMC_TRIAL_CASE)
+#undef NAVMC_TRIAL_CASE
+    default:
+      throw std::logic_error("run_trial: no filter of " +
+                             std::to_string(nav::state_layout(ctx.scenario.filter.options).size) + " states");
   }
 }
 

@@ -61,6 +61,10 @@ navmc_test(test_checks SOURCES app/test_checks.cpp LIBS navmc::cli)
 add_test(NAME check_gate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/check_gate.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/checks)
 set_tests_properties(check_gate PROPERTIES TIMEOUT 300)
+# Gauss-Markov and consider states against the gate (issue 17).
+add_test(NAME honest_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/honest_models.sh $<TARGET_FILE:navmc>
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/honest)
+set_tests_properties(honest_models PROPERTIES TIMEOUT 900)
 add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenarios.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/bad)
 set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)

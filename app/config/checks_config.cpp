@@ -32,6 +32,8 @@ Dim dim_of(engine::GroupQuantity q) {
       return dims::acceleration;
     case engine::GroupQuantity::angular_rate:
       return dims::angular_rate;
+    case engine::GroupQuantity::g_sensitivity:
+      return dims::g_sensitivity;
     case engine::GroupQuantity::dimensionless:
       break;
   }
@@ -46,7 +48,8 @@ std::vector<std::string> component_labels(const ErrorGroupInfo& g) {
 }
 
 // Why a run may lack the group: "estimated only with filter.states: <the state
-// sets that estimate it>", or "" when every filter estimates it.
+// sets that estimate it>, or considered with filter.consider: [<term>]", or ""
+// when every filter estimates it.
 std::string absent_hint(const ErrorGroupInfo& g) {
   std::string sets;
   bool every = true;
@@ -56,7 +59,9 @@ std::string absent_hint(const ErrorGroupInfo& g) {
     else
       every = false;
   }
-  return every ? "" : "estimated only with filter.states: " + sets;
+  if (every) return "";
+  return "estimated only with filter.states: " + sets + ", or considered with filter.consider: [" +
+         std::string(words::text_of(g.term, words::kConsiderTerms)) + "]";
 }
 
 std::string where_of(const Node& n) {

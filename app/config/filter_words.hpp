@@ -1,9 +1,10 @@
 // The words of the filter's enumerated keys (filter.architecture, .states,
-// .discretization, .gravity_gradient, .bias_model): one table per key, read by
+// .discretization, .gravity_gradient, .bias_model, .consider): one table per key, read by
 // the loader (scenario.cpp), printed by `navmc check` (effective.cpp) and
 // quoted by the lint and the checks, so a word is spelled in one place.
 #pragma once
 
+#include <string>
 #include <string_view>
 
 #include "nav/filter/ins_gnss_filter.hpp"
@@ -20,7 +21,12 @@ inline constexpr Word<nav::Architecture> kArchitecture[] = {{nav::Architecture::
                                                             {nav::Architecture::open_loop, "open_loop"}};
 inline constexpr Word<nav::StateSet> kStates[] = {{nav::StateSet::biases, "biases"},
                                                   {nav::StateSet::scale_factors, "scale_factors"},
-                                                  {nav::StateSet::cross_couplings, "cross_couplings"}};
+                                                  {nav::StateSet::cross_couplings, "cross_couplings"},
+                                                  {nav::StateSet::g_sensitivity, "g_sensitivity"}};
+/// The eq. (4) terms a filter.consider list names (nav::SensorTerms).
+inline constexpr Word<unsigned> kConsiderTerms[] = {{nav::kScaleFactorTerms, "scale_factors"},
+                                                    {nav::kCrossCouplingTerms, "cross_couplings"},
+                                                    {nav::kGSensitivityTerms, "g_sensitivity"}};
 inline constexpr Word<nav::Discretization> kDiscretization[] = {{nav::Discretization::first_order, "first_order"},
                                                                 {nav::Discretization::trapezoidal, "trapezoidal"},
                                                                 {nav::Discretization::van_loan, "van_loan"}};
@@ -41,5 +47,15 @@ inline std::string_view text_of(nav::StateSet v) { return text_of(v, kStates); }
 inline std::string_view text_of(nav::Discretization v) { return text_of(v, kDiscretization); }
 inline std::string_view text_of(nav::GravityGradient v) { return text_of(v, kGravityGradient); }
 inline std::string_view text_of(nav::BiasModel v) { return text_of(v, kBiasModel); }
+/// A consider list as YAML: "[scale_factors, cross_couplings]", "[]" when empty.
+inline std::string consider_text(unsigned terms) {
+  std::string out = "[";
+  for (const Word<unsigned>& w : kConsiderTerms)
+    if (terms & w.value) {
+      if (out.size() > 1) out += ", ";
+      out += w.text;
+    }
+  return out + "]";
+}
 
 }  // namespace navmc::app::words

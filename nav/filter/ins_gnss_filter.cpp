@@ -25,10 +25,15 @@ bool symmetric(const Mat& P, double rel_tol) {
 template <int N>
 InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
                                 const ImuErrorEstimate& initial_sensor_estimate)
-    : config_(config), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate) {
-  if (state_count(config.states) != N)
-    throw std::invalid_argument("FilterConfig.states has " + std::to_string(state_count(config.states)) +
-                                " states but the filter has " + std::to_string(N));
+    : config_(config), layout_(state_layout(config)), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate) {
+  if (layout_.size != N)
+    throw std::invalid_argument("FilterConfig: its states, bias model and consider list make " +
+                                std::to_string(layout_.size) + " states but the filter has " + std::to_string(N));
+  if (config.consider & estimated_terms(config.states))
+    throw std::invalid_argument("FilterConfig.consider lists a term that FilterConfig.states estimates");
+  if (config.discretization == Discretization::van_loan && N > 33)
+    throw std::invalid_argument("FilterConfig: van_loan discretization is available up to 33 states (the filter has " +
+                                std::to_string(N) + ")");
   if (config.covariance_interval < 1) throw std::invalid_argument("FilterConfig.covariance_interval must be >= 1");
   if (!(config.gate_threshold >= 0.0)) throw std::invalid_argument("FilterConfig.gate_threshold must be >= 0");
   if (!config.lever_arm_b.allFinite()) throw std::invalid_argument("FilterConfig.lever_arm_b must be finite");
@@ -51,14 +56,16 @@ void InsGnssFilter<N>::refresh_sensor_correction() {
 
 template <int N>
 void InsGnssFilter<N>::propagate(const ImuIncrement& measured, double dt) {
-  const ImuIncrement c = correct_increment(measured, applied_.b_a, applied_.b_g, A_a_, A_g_, dt);
+  const ImuIncrement c = correct_increment(measured, applied_.accel_bias(), applied_.gyro_bias(), A_a_, A_g_, dt,
+                                           layout_.gg >= 0 && layout_.gg < layout_.estimated ? &applied_.G_g : nullptr);
   const Matrix3d C_b_e_old = ins_.C_b_e;
   const bool orthonormalize = ++steps_since_orthonormal_ >= kOrthonormalizeInterval;
   if (orthonormalize) steps_since_orthonormal_ = 0;
   ins_ = mechanize(ins_, c, dt, orthonormalize);
   const double inv_dt = 1.0 / dt;
   w_ib_b_ = c.dtheta_ib_b * inv_dt;
-  block_.add(C_b_e_old, ins_.C_b_e, c.dv_ib_b * inv_dt, w_ib_b_, dt);
+  f_ib_b_ = c.dv_ib_b * inv_dt;
+  block_.add(C_b_e_old, ins_.C_b_e, f_ib_b_, w_ib_b_, dt);
   if (block_.steps() >= config_.covariance_interval) flush_covariance();
 }
 
@@ -66,28 +73,32 @@ template <int N>
 void InsGnssFilter<N>::flush_covariance() {
   if (block_.steps() == 0) return;
   const double T = block_.time();
-  const DynamicsAverages avg = block_.mean(ins_.r_eb_e, A_a_, A_g_);
-  const ErrorDynamicsBlocks<N> F = error_dynamics_blocks<N>(avg, config_.imu, config_.gravity_gradient);
+  const DynamicsAverages avg = block_.mean(ins_.r_eb_e, A_a_, A_g_, applied_.G_g);
+  const ErrorDynamicsBlocks<N> F = error_dynamics_blocks<N>(avg, config_.imu, config_.gravity_gradient, layout_);
   StateVector* x = config_.architecture == Architecture::open_loop ? &x_ : nullptr;  // closed loop: x = 0
-  if (config_.discretization == Discretization::van_loan) {
-    // The exact reference: dense exp of the 2N x 2N Van Loan matrix; the
-    // congruence still uses the structure (Phi = exp(F T) keeps it).
-    SquareMatrix<N> Fd = SquareMatrix<N>::Zero();
-    Fd.template topLeftCorner<9, 9>() = F.Fnn;
-    Fd.template topRightCorner<9, N - 9>() = F.Fns;
-    Fd.template bottomRightCorner<N - 9, N - 9>().diagonal() = F.fs;
-    const Covariance Qc = noise_density<N>(ins_.C_b_e, A_a_, A_g_, config_.imu);
-    const DiscreteModel<N> d = van_loan<N>(Fd, Qc, T);
-    const StructuredTransition<N> Phi = structured_transition<N>(d.Phi);
-    if (x) structured_transition_apply<N>(*x, Phi);  // seed (17)
-    structured_congruence<N>(P_, Phi);                // seed (18)
-    P_ += d.Q;
-    P_ = P_.template selfadjointView<Eigen::Upper>();
-  } else {
-    // seed (17), (18) with (27)-(29), in block form (error_model.hpp)
-    const NoiseDensityBlocks<N> Qc = noise_density_blocks<N>(ins_.C_b_e, A_a_, A_g_, config_.imu);
-    structured_predict<N>(P_, x, F, Qc, T, config_.discretization);
+  if constexpr (N <= 33) {
+    if (config_.discretization == Discretization::van_loan) {
+      // The exact reference: dense exp of the 2N x 2N Van Loan matrix; the
+      // congruence still uses the structure (Phi = exp(F T) keeps it).
+      SquareMatrix<N> Fd = SquareMatrix<N>::Zero();
+      Fd.template topLeftCorner<9, 9>() = F.Fnn;
+      Fd.template topRightCorner<9, N - 9>() = F.Fns;
+      Fd.template bottomRightCorner<N - 9, N - 9>().diagonal() = F.fs;
+      const Covariance Qc = noise_density<N>(ins_.C_b_e, A_a_, A_g_, config_.imu, layout_);
+      const DiscreteModel<N> d = van_loan<N>(Fd, Qc, T);
+      const StructuredTransition<N> Phi = structured_transition<N>(d.Phi);
+      if (x) structured_transition_apply<N>(*x, Phi);  // seed (17)
+      structured_congruence<N>(P_, Phi);                // seed (18)
+      P_ += d.Q;
+      P_ = P_.template selfadjointView<Eigen::Upper>();
+      applied_ = propagate_applied_estimate(applied_, config_.imu, T);
+      block_.reset();
+      return;
+    }
   }
+  // seed (17), (18) with (27)-(29), in block form (error_model.hpp)
+  const NoiseDensityBlocks<N> Qc = noise_density_blocks<N>(ins_.C_b_e, A_a_, A_g_, config_.imu, layout_);
+  structured_predict<N>(P_, x, F, Qc, T, config_.discretization);
   applied_ = propagate_applied_estimate(applied_, config_.imu, T);
   block_.reset();
 }
@@ -96,7 +107,7 @@ template <int N>
 template <int M>
 UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
                                             const Eigen::Matrix<double, M, M>& R) {
-  const KalmanUpdateResult<N, M> k = joseph_update<N, M>(x_, P_, z, H, R, config_.gate_threshold);
+  const KalmanUpdateResult<N, M> k = joseph_update<N, M>(x_, P_, z, H, R, config_.gate_threshold, layout_.estimated);
   UpdateResult out;
   out.accepted = k.accepted;
   out.nis = k.nis;
@@ -110,7 +121,7 @@ UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z
   if (config_.architecture == Architecture::closed_loop) {
     // seed (22)-(24): feed back and reset
     ins_ = remove_nav_error(ins_, x_.template head<9>());
-    applied_ = add_sensor_states<N>(applied_, x_);
+    applied_ = add_sensor_states<N>(applied_, x_, layout_);
     refresh_sensor_correction();
     x_.setZero();
   }
@@ -129,7 +140,7 @@ UpdateResult InsGnssFilter<N>::update_position_velocity(const Vector3d& r_ea_e, 
                                                         const Eigen::Matrix<double, 6, 6>& R_e) {
   flush_covariance();
   const LinearMeasurement<6, N> m =
-      position_velocity_measurement<N>(ins_, w_ib_b_, A_g_, config_.lever_arm_b, r_ea_e, v_ea_e, R_e);
+      position_velocity_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b, r_ea_e, v_ea_e, R_e, layout_);
   return apply_update<6>(m.z, m.H, m.R);
 }
 
@@ -146,8 +157,8 @@ bool InsGnssFilter<N>::healthy() const {
   return Eigen::LLT<Covariance>(P_).info() == Eigen::Success;
 }
 
-template class InsGnssFilter<15>;
-template class InsGnssFilter<21>;
-template class InsGnssFilter<33>;
+#define NAVMC_FILTER_INSTANTIATE(N) template class InsGnssFilter<N>;
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_FILTER_INSTANTIATE)
+#undef NAVMC_FILTER_INSTANTIATE
 
 }  // namespace navmc::nav

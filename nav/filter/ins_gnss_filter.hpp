@@ -1,6 +1,7 @@
 // Loosely coupled INS/GNSS error-state Kalman filter, closed or open loop,
-// with 15, 21 or 33 states (EQUATIONS.md "Integration architectures",
-// seed (16)-(29)).
+// with 15, 21, 33 or 42 estimated states, optional Gauss-Markov bias states
+// and optional Schmidt consider states (EQUATIONS.md "Integration
+// architectures", seed (16)-(29)).
 //
 // * State and sign conventions: nav/ins/error_state.hpp (errors "estimated
 //   minus true", residual sensor states). Dynamics and discretization:
@@ -22,8 +23,14 @@
 //   only; x holds the estimated total error of that INS; solution() is the
 //   INS with the estimated error removed. x is propagated only at block
 //   boundaries: call flush_covariance() before solution() for exactness.
-// * Gauss-Markov biases: the applied bias estimate decays with the model's
-//   deterministic dynamics (propagate_applied_estimate) at each block.
+// * Gauss-Markov bias states: the applied Gauss-Markov part of the bias
+//   estimate decays with the model's deterministic dynamics
+//   (propagate_applied_estimate) at each block; Phi and Q of every sensor
+//   state are exact (exp(-T / tau), sigma^2 (1 - exp(-2 T / tau))).
+// * Consider states (FilterOptions::consider, Schmidt 1966): eq. (4) terms the
+//   filter does not estimate but whose uncertainty it carries. They are
+//   propagated like the others; the update zeroes their rows of the gain
+//   (joseph_update), so their estimate stays zero and is never fed back.
 // * No heap allocation and no virtual calls in propagate / update
 //   (fixed-size Eigen storage owned by the filter).
 #pragma once
@@ -48,11 +55,18 @@ enum class Architecture {
 /// (engine/scenario.hpp, kScenarioFilterOptions).
 struct FilterOptions {
   Architecture architecture = Architecture::closed_loop;
-  StateSet states = StateSet::biases;                           // must match N of InsGnssFilter<N>
+  StateSet states = StateSet::biases;                           // estimated sensor errors
+  BiasModel bias_model = BiasModel::random_walk;                // gauss_markov: + 6 Gauss-Markov bias states
+  unsigned consider = kNoTerms;                                 // SensorTerms carried as consider states
   Discretization discretization = Discretization::first_order;  // Phi and Q of each covariance block
   GravityGradient gravity_gradient = GravityGradient::full;     // F23 model
   int covariance_interval = 1;  // propagate P every k IMU steps, F averaged over the block [-] (>= 1)
 };
+
+/// The error-state layout of these options; its size must be the N of InsGnssFilter<N>.
+inline StateLayout state_layout(const FilterOptions& o) {
+  return state_layout(o.states, o.bias_model == BiasModel::gauss_markov, o.consider);
+}
 
 /// The filter's configuration: its numerical choices and its beliefs. SI.
 struct FilterConfig : FilterOptions {
@@ -80,13 +94,13 @@ inline constexpr int kOrthonormalizeInterval = 16;
 template <int N>
 class InsGnssFilter {
  public:
-  static_assert(N == 15 || N == 21 || N == 33, "the error state has 15, 21 or 33 elements");
   using StateVector = Eigen::Matrix<double, N, 1>;
   using Covariance = Eigen::Matrix<double, N, N>;
 
-  /// Throws std::invalid_argument if config.states does not have N states,
-  /// covariance_interval < 1, the noise model is invalid, or P0 is not
-  /// finite, symmetric and positive definite.
+  /// Throws std::invalid_argument if the layout of config (state_layout) does
+  /// not have N states, a consider term is also estimated, covariance_interval
+  /// < 1, van_loan is asked for more than 33 states, the noise model is
+  /// invalid, or P0 is not finite, symmetric and positive definite.
   InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
                 const ImuErrorEstimate& initial_sensor_estimate = ImuErrorEstimate{});
 
@@ -108,7 +122,8 @@ class InsGnssFilter {
   const StateVector& x() const { return x_; }
   const Covariance& P() const { return P_; }
   /// Applied estimate plus the residual sensor states of x.
-  ImuErrorEstimate sensor_estimate() const { return add_sensor_states<N>(applied_, x_); }
+  ImuErrorEstimate sensor_estimate() const { return add_sensor_states<N>(applied_, x_, layout_); }
+  const StateLayout& layout() const { return layout_; }
   /// The estimate that corrects the increments before mechanization.
   const ImuErrorEstimate& applied_sensor_estimate() const { return applied_; }
   /// Corrected angular rate w^_ib_b of the last IMU interval [rad/s].
@@ -126,6 +141,7 @@ class InsGnssFilter {
   void refresh_sensor_correction();
 
   FilterConfig config_;
+  StateLayout layout_;
   NavState ins_;
   StateVector x_ = StateVector::Zero();
   Covariance P_;
@@ -133,13 +149,14 @@ class InsGnssFilter {
   Matrix3d A_a_ = Matrix3d::Identity();  // (I + M^_a)^-1 of applied_
   Matrix3d A_g_ = Matrix3d::Identity();  // (I + M^_g)^-1 of applied_
   Vector3d w_ib_b_ = Vector3d::Zero();   // last corrected angular rate [rad/s]
+  Vector3d f_ib_b_ = Vector3d::Zero();   // last corrected specific force [m/s^2]
   DynamicsAccumulator<N> block_;
   int rejected_updates_ = 0;
   int steps_since_orthonormal_ = 0;  // mechanization steps since the last DCM orthonormalization
 };
 
-extern template class InsGnssFilter<15>;
-extern template class InsGnssFilter<21>;
-extern template class InsGnssFilter<33>;
+#define NAVMC_FILTER_EXTERN(N) extern template class InsGnssFilter<N>;
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_FILTER_EXTERN)
+#undef NAVMC_FILTER_EXTERN
 
 }  // namespace navmc::nav

@@ -160,11 +160,17 @@ void predict(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, con
 /// when NIS > gate_threshold; the caller computes the threshold from a
 /// chi-square quantile with M degrees of freedom. A non positive-definite S
 /// also rejects the update.
+/// Schmidt-Kalman consider states (Schmidt 1966; Brink, J. Guid. Control Dyn.
+/// 2017): the rows of K from `estimated` on are set to zero, so states
+/// [estimated, N) are never updated, and the Joseph form, valid for any gain,
+/// gives their covariance and cross-covariances with that gain:
+///   P_ee+ = P_ee - K_e S K_e^T,  P_ec+ = P_ec - K_e H P_.c,  P_cc+ = P_cc.
 namespace detail {
 template <int N, int M>
 [[gnu::always_inline]] inline KalmanUpdateResult<N, M> joseph_update_kernel(
     Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const Eigen::Matrix<double, M, 1>& z,
-    const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R, double gate_threshold) {
+    const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R, double gate_threshold,
+    int estimated) {
   using detail::gemm;
   using detail::gemm_nt;
   KalmanUpdateResult<N, M> out;
@@ -187,6 +193,7 @@ template <int N, int M>
     return out;
   }
   detail::solve_right_llt<N, M>(PHt, L_S, out.K);  // K = P H^T S^-1
+  if (estimated < N) out.K.bottomRows(N - estimated).setZero();  // Schmidt: consider states are not updated
   gemm<N, M, 1, N, M, N, true>(out.K.data(), out.innovation.data(), x.data());  // x += K v
   // Joseph form as a Gram matrix: with P^- = L L^T and R = L_R L_R^T,
   // P^+ = W1 W1^T + W2 W2^T, W1 = (I - K H) L = L - K (H L), W2 = K L_R.
@@ -224,8 +231,9 @@ template <int N, int M>
 template <int N, int M>
 __attribute__((target("avx2"))) KalmanUpdateResult<N, M> joseph_update_avx2(
     Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const Eigen::Matrix<double, M, 1>& z,
-    const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R, double gate_threshold) {
-  return joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold);
+    const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R, double gate_threshold,
+    int estimated) {
+  return joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold, estimated);
 }
 #endif
 }  // namespace detail
@@ -234,11 +242,13 @@ __attribute__((target("avx2"))) KalmanUpdateResult<N, M> joseph_update_avx2(
 template <int N, int M>
 KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P,
                                        const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
-                                       const Eigen::Matrix<double, M, M>& R, double gate_threshold = 0.0) {
+                                       const Eigen::Matrix<double, M, M>& R, double gate_threshold = 0.0,
+                                       int estimated = N) {
 #if defined(NAVMC_DISPATCH_AVX2)  // the same bits (nav/core/cpu.hpp)
-  if (cpu::simd() == cpu::Simd::avx2) return detail::joseph_update_avx2<N, M>(x, P, z, H, R, gate_threshold);
+  if (cpu::simd() == cpu::Simd::avx2)
+    return detail::joseph_update_avx2<N, M>(x, P, z, H, R, gate_threshold, estimated);
 #endif
-  return detail::joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold);
+  return detail::joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold, estimated);
 }
 
 }  // namespace navmc::nav

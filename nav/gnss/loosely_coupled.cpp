@@ -27,10 +27,10 @@ LinearMeasurement<3, N> position_measurement(const NavState& ins, const Vector3d
 
 template <int N>
 LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const Vector3d& w_ib_b,
-                                                      const Matrix3d& A_g, const Vector3d& l_ba_b,
-                                                      const Vector3d& r_ea_e, const Vector3d& v_ea_e,
-                                                      const Eigen::Matrix<double, 6, 6>& R_e) {
-  constexpr int K = sensor_states_per_triad(N);
+                                                      const Vector3d& f_ib_b, const Matrix3d& A_g,
+                                                      const Vector3d& l_ba_b, const Vector3d& r_ea_e,
+                                                      const Vector3d& v_ea_e, const Eigen::Matrix<double, 6, 6>& R_e,
+                                                      const StateLayout& L) {
   LinearMeasurement<6, N> m;
   const Vector3d l_e = ins.C_b_e * l_ba_b;
   const Vector3d wl_e = ins.C_b_e * w_ib_b.cross(l_ba_b);
@@ -41,27 +41,21 @@ LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const
   m.H.template block<3, 3>(0, ix::pos) = -Matrix3d::Identity();
   m.H.template block<3, 3>(3, ix::att) = skew(wl_e) - Omega_ie_e() * skew(l_e);
   m.H.template block<3, 3>(3, ix::vel) = -Matrix3d::Identity();
-  // Gyro states: + C^ [l x] A_g F_xg(w^)
-  const Eigen::Matrix<double, 3, K> J = (ins.C_b_e * skew(l_ba_b)) * sensor_error_matrix<K>(A_g, w_ib_b);
-  for (int c = 0; c < K; ++c) m.H.template block<3, 1>(3, gyro_state_index(c)) = J.col(c);
+  // Gyro states: + C^ [l x] A_g F_xg(w^, f^)
+  const Matrix3d Cl = ins.C_b_e * skew(l_ba_b);
+  for_each_gyro_column(L, A_g, w_ib_b, f_ib_b,
+                       [&](int at, const Vector3d& c) { m.H.template block<3, 1>(3, at) = Cl * c; });
   m.R = R_e;
   return m;
 }
 
-template LinearMeasurement<3, 15> position_measurement<15>(const NavState&, const Vector3d&, const Vector3d&,
-                                                           const Matrix3d&);
-template LinearMeasurement<3, 21> position_measurement<21>(const NavState&, const Vector3d&, const Vector3d&,
-                                                           const Matrix3d&);
-template LinearMeasurement<3, 33> position_measurement<33>(const NavState&, const Vector3d&, const Vector3d&,
-                                                           const Matrix3d&);
-template LinearMeasurement<6, 15> position_velocity_measurement<15>(const NavState&, const Vector3d&, const Matrix3d&,
-                                                                    const Vector3d&, const Vector3d&, const Vector3d&,
-                                                                    const Eigen::Matrix<double, 6, 6>&);
-template LinearMeasurement<6, 21> position_velocity_measurement<21>(const NavState&, const Vector3d&, const Matrix3d&,
-                                                                    const Vector3d&, const Vector3d&, const Vector3d&,
-                                                                    const Eigen::Matrix<double, 6, 6>&);
-template LinearMeasurement<6, 33> position_velocity_measurement<33>(const NavState&, const Vector3d&, const Matrix3d&,
-                                                                    const Vector3d&, const Vector3d&, const Vector3d&,
-                                                                    const Eigen::Matrix<double, 6, 6>&);
+#define NAVMC_LOOSELY_COUPLED_INSTANTIATE(N)                                                                     \
+  template LinearMeasurement<3, N> position_measurement<N>(const NavState&, const Vector3d&, const Vector3d&,  \
+                                                           const Matrix3d&);                                   \
+  template LinearMeasurement<6, N> position_velocity_measurement<N>(                                           \
+      const NavState&, const Vector3d&, const Vector3d&, const Matrix3d&, const Vector3d&, const Vector3d&,    \
+      const Vector3d&, const Eigen::Matrix<double, 6, 6>&, const StateLayout&);
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_LOOSELY_COUPLED_INSTANTIATE)
+#undef NAVMC_LOOSELY_COUPLED_INSTANTIATE
 
 }  // namespace navmc::nav

@@ -7,7 +7,7 @@
 // Measurement matrices, to first order in the error state of error_state.hpp
 // (errors "estimated minus true", residual sensor states):
 //   H_r = [ [(C^ l) x]                                , 0  , -I , 0 ... ]
-//   H_v = [ [(C^ (w^ x l)) x] - Omega_ie [(C^ l) x]   , -I , 0  , gyro: C^ [l x] A_g F_xg(w^) ]
+//   H_v = [ [(C^ (w^ x l)) x] - Omega_ie [(C^ l) x]   , -I , 0  , gyro: C^ [l x] A_g F_xg(w^, f^) ]
 // Derivation of H_v: v_GNSS = v + C (w x l) - Omega_ie C l at the truth, with
 // C = exp(-dpsi) C^ and w = w^ - A_g F_xg x_g. The attitude block is the
 // exact Jacobian; Groves writes [(C^ (w^ x l) - Omega_ie C^ l) x], which
@@ -44,31 +44,23 @@ LinearMeasurement<3, N> position_measurement(const NavState& ins, const Vector3d
                                              const Matrix3d& R_e);
 
 /// GNSS position and velocity [m, m/s] with 6 x 6 covariance R_e (ECEF).
-/// w_ib_b is the corrected angular rate w^ and A_g = (I + M^_g)^-1 of the
-/// applied gyro estimate (identity when none).
+/// w_ib_b and f_ib_b are the corrected angular rate w^ and specific force f^,
+/// A_g = (I + M^_g)^-1 of the applied gyro estimate (identity when none); the
+/// gyro-state columns of H follow the layout L (for_each_gyro_column).
 template <int N>
 LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const Vector3d& w_ib_b,
-                                                      const Matrix3d& A_g, const Vector3d& l_ba_b,
-                                                      const Vector3d& r_ea_e, const Vector3d& v_ea_e,
-                                                      const Eigen::Matrix<double, 6, 6>& R_e);
+                                                      const Vector3d& f_ib_b, const Matrix3d& A_g,
+                                                      const Vector3d& l_ba_b, const Vector3d& r_ea_e,
+                                                      const Vector3d& v_ea_e, const Eigen::Matrix<double, 6, 6>& R_e,
+                                                      const StateLayout& L = standard_layout(N));
 
-extern template LinearMeasurement<3, 15> position_measurement<15>(const NavState&, const Vector3d&, const Vector3d&,
-                                                                  const Matrix3d&);
-extern template LinearMeasurement<3, 21> position_measurement<21>(const NavState&, const Vector3d&, const Vector3d&,
-                                                                  const Matrix3d&);
-extern template LinearMeasurement<3, 33> position_measurement<33>(const NavState&, const Vector3d&, const Vector3d&,
-                                                                  const Matrix3d&);
-extern template LinearMeasurement<6, 15> position_velocity_measurement<15>(const NavState&, const Vector3d&,
-                                                                           const Matrix3d&, const Vector3d&,
-                                                                           const Vector3d&, const Vector3d&,
-                                                                           const Eigen::Matrix<double, 6, 6>&);
-extern template LinearMeasurement<6, 21> position_velocity_measurement<21>(const NavState&, const Vector3d&,
-                                                                           const Matrix3d&, const Vector3d&,
-                                                                           const Vector3d&, const Vector3d&,
-                                                                           const Eigen::Matrix<double, 6, 6>&);
-extern template LinearMeasurement<6, 33> position_velocity_measurement<33>(const NavState&, const Vector3d&,
-                                                                           const Matrix3d&, const Vector3d&,
-                                                                           const Vector3d&, const Vector3d&,
-                                                                           const Eigen::Matrix<double, 6, 6>&);
+#define NAVMC_LOOSELY_COUPLED_EXTERN(N)                                                                         \
+  extern template LinearMeasurement<3, N> position_measurement<N>(const NavState&, const Vector3d&,           \
+                                                                  const Vector3d&, const Matrix3d&);          \
+  extern template LinearMeasurement<6, N> position_velocity_measurement<N>(                                   \
+      const NavState&, const Vector3d&, const Vector3d&, const Matrix3d&, const Vector3d&, const Vector3d&,   \
+      const Vector3d&, const Eigen::Matrix<double, 6, 6>&, const StateLayout&);
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_LOOSELY_COUPLED_EXTERN)
+#undef NAVMC_LOOSELY_COUPLED_EXTERN
 
 }  // namespace navmc::nav

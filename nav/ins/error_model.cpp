@@ -33,22 +33,8 @@ void validate(const ImuNoiseModel& m) {
   require(non_negative(m.gyro_scale_psd), "gyro_scale_psd", "must be finite and >= 0");
   require(non_negative(m.accel_cross_psd), "accel_cross_psd", "must be finite and >= 0");
   require(non_negative(m.gyro_cross_psd), "gyro_cross_psd", "must be finite and >= 0");
-  if (m.accel_bias_model == BiasModel::gauss_markov)
-    require(std::isfinite(m.accel_bias_tau) && m.accel_bias_tau > 0.0, "accel_bias_tau", "must be > 0 [s]");
-  if (m.gyro_bias_model == BiasModel::gauss_markov)
-    require(std::isfinite(m.gyro_bias_tau) && m.gyro_bias_tau > 0.0, "gyro_bias_tau", "must be > 0 [s]");
-}
-
-Vector3d accel_bias_driving_psd(const ImuNoiseModel& m) {
-  if (m.accel_bias_model == BiasModel::gauss_markov)
-    return (2.0 / m.accel_bias_tau) * m.accel_bias_gm_sigma.cwiseAbs2() + m.accel_bias_psd;  // 2 sigma^2 / tau (+ q)
-  return m.accel_bias_psd;
-}
-
-Vector3d gyro_bias_driving_psd(const ImuNoiseModel& m) {
-  if (m.gyro_bias_model == BiasModel::gauss_markov)
-    return (2.0 / m.gyro_bias_tau) * m.gyro_bias_gm_sigma.cwiseAbs2() + m.gyro_bias_psd;
-  return m.gyro_bias_psd;
+  require(std::isfinite(m.accel_bias_tau) && m.accel_bias_tau > 0.0, "accel_bias_tau", "must be > 0 [s]");
+  require(std::isfinite(m.gyro_bias_tau) && m.gyro_bias_tau > 0.0, "gyro_bias_tau", "must be > 0 [s]");
 }
 
 DynamicsAverages averages_at(const LinearizationPoint& p) {
@@ -63,11 +49,12 @@ DynamicsAverages averages_at(const LinearizationPoint& p) {
   m.r_eb_e = p.r_eb_e;
   m.A_a = p.A_a;
   m.A_g = p.A_g;
+  m.G_g = p.G_g;
   return m;
 }
 
 LinearizationPoint linearization_point(const NavState& ins, const ImuIncrement& corrected, double dt,
-                                       const Matrix3d& A_a, const Matrix3d& A_g) {
+                                       const Matrix3d& A_a, const Matrix3d& A_g, const Matrix3d& G_g) {
   LinearizationPoint p;
   p.C_b_e = ins.C_b_e;
   p.r_eb_e = ins.r_eb_e;
@@ -75,6 +62,7 @@ LinearizationPoint linearization_point(const NavState& ins, const ImuIncrement& 
   p.w_ib_b = corrected.dtheta_ib_b / dt;
   p.A_a = A_a;
   p.A_g = A_g;
+  p.G_g = G_g;
   return p;
 }
 
@@ -90,8 +78,7 @@ Matrix3d gravity_gradient_model(const Vector3d& r_eb_e, GravityGradient model) {
 
 template <int N>
 ErrorDynamicsBlocks<N> error_dynamics_blocks(const DynamicsAverages& m, const ImuNoiseModel& imu,
-                                             GravityGradient gravity) {
-  static_assert(N == 15 || N == 21 || N == 33, "the error state has 15, 21 or 33 elements");
+                                             GravityGradient gravity, const StateLayout& L) {
   constexpr int s0 = 9;  // first sensor state: column j of Fns is state s0 + j
   ErrorDynamicsBlocks<N> F;
   // Omega_ie = w_ie [e_z x]: only two non-zero elements.
@@ -107,42 +94,62 @@ ErrorDynamicsBlocks<N> error_dynamics_blocks(const DynamicsAverages& m, const Im
   // Sensor columns: C^ A F_x (seed (12), (13)), written via the averages of
   // C^.col(k) u_j so that block averages stay exact:
   // C^ A e_i u_j = sum_k A(k, i) C^.col(k) u_j.
-  F.Fns.template block<3, 3>(ix::att, ix::bg - s0).noalias() = m.C_b_e * m.A_g;  // F15 (bias part)
-  F.Fns.template block<3, 3>(ix::vel, ix::ba - s0).noalias() = m.C_b_e * m.A_a;  // F24 (bias part)
-  if constexpr (N >= 21) {
+  const Matrix3d CA_g = m.C_b_e * m.A_g, CA_a = m.C_b_e * m.A_a;
+  F.Fns.template block<3, 3>(ix::att, ix::bg - s0) = CA_g;  // F15 (bias part)
+  F.Fns.template block<3, 3>(ix::vel, ix::ba - s0) = CA_a;  // F24 (bias part)
+  if (L.gma >= 0) {  // the Gauss-Markov part of the bias enters as the bias does
+    F.Fns.template block<3, 3>(ix::att, L.gmg - s0) = CA_g;
+    F.Fns.template block<3, 3>(ix::vel, L.gma - s0) = CA_a;
+  }
+  // Column of the element (i, j) of a triad's matrix term: C^ A e_i u_j.
+  auto product_column = [](const Matrix3d& A, const Eigen::Matrix<double, 3, 9>& Cu, int i, int j) {
+    Vector3d c = Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) c += A(k, i) * Cu.col(3 * k + j);
+    return c;
+  };
+  if (L.sa >= 0) {
     for (int j = 0; j < 3; ++j) {
-      Vector3d ca = Vector3d::Zero(), cg = Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) {
-        ca += m.A_a(k, j) * m.Cf.col(3 * k + j);
-        cg += m.A_g(k, j) * m.Cw.col(3 * k + j);
-      }
-      F.Fns.template block<3, 1>(ix::vel, ix::sa - s0 + j) = ca;  // scale factor: e_j f_j
-      F.Fns.template block<3, 1>(ix::att, ix::sg - s0 + j) = cg;
+      F.Fns.template block<3, 1>(ix::vel, L.sa - s0 + j) = product_column(m.A_a, m.Cf, j, j);  // scale factor
+      F.Fns.template block<3, 1>(ix::att, L.sg - s0 + j) = product_column(m.A_g, m.Cw, j, j);
     }
   }
-  if constexpr (N >= 33) {
+  if (L.ma >= 0) {
     for (int p = 0; p < 6; ++p) {
       const int i = offdiag_row[p], j = offdiag_col[p];
-      Vector3d ca = Vector3d::Zero(), cg = Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) {
-        ca += m.A_a(k, i) * m.Cf.col(3 * k + j);
-        cg += m.A_g(k, i) * m.Cw.col(3 * k + j);
-      }
-      F.Fns.template block<3, 1>(ix::vel, ix::ma - s0 + p) = ca;  // cross-coupling M_ij: e_i f_j
-      F.Fns.template block<3, 1>(ix::att, ix::mg - s0 + p) = cg;
+      F.Fns.template block<3, 1>(ix::vel, L.ma - s0 + p) = product_column(m.A_a, m.Cf, i, j);  // M_ij: e_i f_j
+      F.Fns.template block<3, 1>(ix::att, L.mg - s0 + p) = product_column(m.A_g, m.Cw, i, j);
     }
   }
+  if (L.gg >= 0)  // G_g (Groves (4.19)): the gyro error G_ij f_j, column e_i f_j
+    for (int p = 0; p < 9; ++p)
+      F.Fns.template block<3, 1>(ix::att, L.gg - s0 + p) = product_column(m.A_g, m.Cf, p / 3, p % 3);
+  if ((m.G_g.array() != 0.0).any()) {
+    // The applied G^_g corrects the gyro with f^, so an accelerometer error
+    // df = A_a F_xa x_a makes the gyro error -A_g G^_g df: the attitude rows
+    // of every accelerometer column gain -C^ B F_xa, B = A_g G^_g A_a.
+    const Matrix3d B = m.A_g * m.G_g * m.A_a;
+    const Matrix3d CB = -(m.C_b_e * B);
+    F.Fns.template block<3, 3>(ix::att, ix::ba - s0) += CB;
+    if (L.gma >= 0) F.Fns.template block<3, 3>(ix::att, L.gma - s0) += CB;
+    if (L.sa >= 0)
+      for (int j = 0; j < 3; ++j) F.Fns.template block<3, 1>(ix::att, L.sa - s0 + j) -= product_column(B, m.Cf, j, j);
+    if (L.ma >= 0)
+      for (int p = 0; p < 6; ++p)
+        F.Fns.template block<3, 1>(ix::att, L.ma - s0 + p) -=
+            product_column(B, m.Cf, offdiag_row[p], offdiag_col[p]);
+  }
   // Sensor-state dynamics, seed (14), (15): 0 (random walk / constant) or -1/tau.
-  if (imu.accel_bias_model == BiasModel::gauss_markov)
-    F.fs.template segment<3>(ix::ba - s0).setConstant(-1.0 / imu.accel_bias_tau);
-  if (imu.gyro_bias_model == BiasModel::gauss_markov)
-    F.fs.template segment<3>(ix::bg - s0).setConstant(-1.0 / imu.gyro_bias_tau);
+  if (L.gma >= 0) {
+    F.fs.template segment<3>(L.gma - s0).setConstant(-1.0 / imu.accel_bias_tau);
+    F.fs.template segment<3>(L.gmg - s0).setConstant(-1.0 / imu.gyro_bias_tau);
+  }
   return F;
 }
 
 template <int N>
-SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& imu, GravityGradient gravity) {
-  const ErrorDynamicsBlocks<N> b = error_dynamics_blocks<N>(m, imu, gravity);
+SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& imu, GravityGradient gravity,
+                               const StateLayout& L) {
+  const ErrorDynamicsBlocks<N> b = error_dynamics_blocks<N>(m, imu, gravity, L);
   SquareMatrix<N> F = SquareMatrix<N>::Zero();
   F.template topLeftCorner<9, 9>() = b.Fnn;
   F.template topRightCorner<9, N - 9>() = b.Fns;
@@ -152,8 +159,7 @@ SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& i
 
 template <int N>
 NoiseDensityBlocks<N> noise_density_blocks(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
-                                           const ImuNoiseModel& imu) {
-  static_assert(N == 15 || N == 21 || N == 33, "the error state has 15, 21 or 33 elements");
+                                           const ImuNoiseModel& imu, const StateLayout& L) {
   constexpr int s0 = 9;
   NoiseDensityBlocks<N> Qc;
   // G w: attitude <- C^ A_g w_g, velocity <- C^ A_a w_a (seed (16) noise input)
@@ -163,23 +169,27 @@ NoiseDensityBlocks<N> noise_density_blocks(const Matrix3d& C_b_e, const Matrix3d
   Qc.vel.noalias() = G_a * imu.accel_noise.cwiseAbs2().asDiagonal() * G_a.transpose();
   Qc.att = Qc.att.template selfadjointView<Eigen::Upper>();
   Qc.vel = Qc.vel.template selfadjointView<Eigen::Upper>();
-  Qc.sensor.template segment<3>(ix::ba - s0) = accel_bias_driving_psd(imu);
-  Qc.sensor.template segment<3>(ix::bg - s0) = gyro_bias_driving_psd(imu);
-  if constexpr (N >= 21) {
-    Qc.sensor.template segment<3>(ix::sa - s0) = imu.accel_scale_psd;
-    Qc.sensor.template segment<3>(ix::sg - s0) = imu.gyro_scale_psd;
+  Qc.sensor.template segment<3>(ix::ba - s0) = imu.accel_bias_psd;
+  Qc.sensor.template segment<3>(ix::bg - s0) = imu.gyro_bias_psd;
+  if (L.gma >= 0) {
+    Qc.sensor.template segment<3>(L.gma - s0) = gauss_markov_psd(imu.accel_bias_gm_sigma, imu.accel_bias_tau);
+    Qc.sensor.template segment<3>(L.gmg - s0) = gauss_markov_psd(imu.gyro_bias_gm_sigma, imu.gyro_bias_tau);
   }
-  if constexpr (N >= 33) {
-    Qc.sensor.template segment<6>(ix::ma - s0) = imu.accel_cross_psd;
-    Qc.sensor.template segment<6>(ix::mg - s0) = imu.gyro_cross_psd;
+  if (L.sa >= 0) {
+    Qc.sensor.template segment<3>(L.sa - s0) = imu.accel_scale_psd;
+    Qc.sensor.template segment<3>(L.sg - s0) = imu.gyro_scale_psd;
   }
-  return Qc;
+  if (L.ma >= 0) {
+    Qc.sensor.template segment<6>(L.ma - s0) = imu.accel_cross_psd;
+    Qc.sensor.template segment<6>(L.mg - s0) = imu.gyro_cross_psd;
+  }
+  return Qc;  // G_g states: random constants
 }
 
 template <int N>
 SquareMatrix<N> noise_density(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
-                              const ImuNoiseModel& imu) {
-  const NoiseDensityBlocks<N> b = noise_density_blocks<N>(C_b_e, A_a, A_g, imu);
+                              const ImuNoiseModel& imu, const StateLayout& L) {
+  const NoiseDensityBlocks<N> b = noise_density_blocks<N>(C_b_e, A_a, A_g, imu, L);
   SquareMatrix<N> Qc = SquareMatrix<N>::Zero();
   Qc.template block<3, 3>(ix::att, ix::att) = b.att;
   Qc.template block<3, 3>(ix::vel, ix::vel) = b.vel;
@@ -189,28 +199,21 @@ SquareMatrix<N> noise_density(const Matrix3d& C_b_e, const Matrix3d& A_a, const 
 
 ImuErrorEstimate propagate_applied_estimate(const ImuErrorEstimate& applied, const ImuNoiseModel& imu, double dt) {
   ImuErrorEstimate e = applied;
-  if (imu.accel_bias_model == BiasModel::gauss_markov) e.b_a *= std::exp(-dt / imu.accel_bias_tau);
-  if (imu.gyro_bias_model == BiasModel::gauss_markov) e.b_g *= std::exp(-dt / imu.gyro_bias_tau);
+  e.b_a_gm *= std::exp(-dt / imu.accel_bias_tau);
+  e.b_g_gm *= std::exp(-dt / imu.gyro_bias_tau);
   return e;
 }
 
-template SquareMatrix<15> error_dynamics<15>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
-template SquareMatrix<21> error_dynamics<21>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
-template SquareMatrix<33> error_dynamics<33>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
-template ErrorDynamicsBlocks<15> error_dynamics_blocks<15>(const DynamicsAverages&, const ImuNoiseModel&,
-                                                           GravityGradient);
-template ErrorDynamicsBlocks<21> error_dynamics_blocks<21>(const DynamicsAverages&, const ImuNoiseModel&,
-                                                           GravityGradient);
-template ErrorDynamicsBlocks<33> error_dynamics_blocks<33>(const DynamicsAverages&, const ImuNoiseModel&,
-                                                           GravityGradient);
-template NoiseDensityBlocks<15> noise_density_blocks<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                         const ImuNoiseModel&);
-template NoiseDensityBlocks<21> noise_density_blocks<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                         const ImuNoiseModel&);
-template NoiseDensityBlocks<33> noise_density_blocks<33>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                         const ImuNoiseModel&);
-template SquareMatrix<15> noise_density<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&, const ImuNoiseModel&);
-template SquareMatrix<21> noise_density<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&, const ImuNoiseModel&);
-template SquareMatrix<33> noise_density<33>(const Matrix3d&, const Matrix3d&, const Matrix3d&, const ImuNoiseModel&);
+#define NAVMC_ERROR_MODEL_INSTANTIATE(N)                                                                       \
+  template SquareMatrix<N> error_dynamics<N>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient,  \
+                                             const StateLayout&);                                             \
+  template ErrorDynamicsBlocks<N> error_dynamics_blocks<N>(const DynamicsAverages&, const ImuNoiseModel&,      \
+                                                           GravityGradient, const StateLayout&);              \
+  template NoiseDensityBlocks<N> noise_density_blocks<N>(const Matrix3d&, const Matrix3d&, const Matrix3d&,    \
+                                                         const ImuNoiseModel&, const StateLayout&);           \
+  template SquareMatrix<N> noise_density<N>(const Matrix3d&, const Matrix3d&, const Matrix3d&,                 \
+                                            const ImuNoiseModel&, const StateLayout&);
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_ERROR_MODEL_INSTANTIATE)
+#undef NAVMC_ERROR_MODEL_INSTANTIATE
 
 }  // namespace navmc::nav

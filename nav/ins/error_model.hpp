@@ -13,14 +13,21 @@
 //         default, or Groves' radial (2 g0 / r_eS) u u^T)
 //   F24 = C^_b_e A_a F_xa(f^)                   (velocity <- accelerometer states)
 //   F32 = I
+//   F15 also has C^ A_g for the gyro Gauss-Markov states and C^ A_g F_G(f^)
+//   for G_g (column for G_ij: e_i f_j); F24 C^ A_a for the accelerometer
+//   Gauss-Markov states. With an applied G^_g (estimated G_g), the gyro
+//   correction uses the corrected specific force, so the attitude error also
+//   follows the accelerometer states: -C^ A_g G^_g A_a F_xa(f^).
 //   sensor blocks: 0 (random walk / random constant) or -I / tau
-//   (first-order Gauss-Markov bias, seed (14), (15)).
+//   (first-order Gauss-Markov bias states, seed (14), (15)).
 //   F_xa(f) = [I, diag(f), offdiag(f)] restricted to the state set: column for
 //   M_ij (i != j) is e_i f_j. A = I when no scale-factor / cross-coupling
 //   estimate is applied, which is F_xa of EQUATIONS.md exactly; with a non-zero
 //   M^ the factor A keeps F the exact Jacobian of the corrected mechanization.
 //   G: attitude <- C^ A_g w_g, velocity <- C^ A_a w_a, sensor states <- their
 //   driving noise (Gauss-Markov driving PSD 2 sigma^2 / tau).
+// Which sensor blocks exist, and where, is the StateLayout (error_state.hpp);
+// the functions below take it, defaulting to the plain state set of N states.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,9 +38,11 @@
 
 namespace navmc::nav {
 
+/// How a filter models the in-run bias (a scenario's filter.bias_model).
 enum class BiasModel {
-  random_walk,   // b' = w, driving PSD q (q = 0: random constant)
-  gauss_markov,  // b' = -b / tau + w, driving PSD 2 sigma^2 / tau (+ the random-walk PSD, if given)
+  random_walk,   // one state per axis, b' = w, driving PSD q (q = 0: random constant)
+  gauss_markov,  // two states per axis: b = b_c + b_gm, b_c' = w_c (PSD q), b_gm' = -b_gm / tau + w_gm
+                 // (driving PSD 2 sigma^2 / tau): 6 more states (StateLayout::gma, gmg)
 };
 
 enum class Discretization {
@@ -52,13 +61,12 @@ enum class GravityGradient {
 struct ImuNoiseModel {
   Vector3d accel_noise = Vector3d::Zero();  // VRW root-PSD [m/s/sqrt(s)] (= m/s^1.5)
   Vector3d gyro_noise = Vector3d::Zero();   // ARW root-PSD [rad/sqrt(s)]
-  BiasModel accel_bias_model = BiasModel::random_walk;
-  BiasModel gyro_bias_model = BiasModel::random_walk;
-  // Random-walk driving PSD [(m/s^2)^2/s], [(rad/s)^2/s]. With a Gauss-Markov
-  // model it is added to 2 sigma^2 / tau: one state then carries both in-run
-  // terms (exact for times << tau, where both grow as a random walk).
+  // Driving PSD of the bias states [(m/s^2)^2/s], [(rad/s)^2/s]: the bias
+  // random walk (0: random constant), plus whatever stands in for unmodelled
+  // in-run terms (engine/beliefs.cpp).
   Vector3d accel_bias_psd = Vector3d::Zero();
   Vector3d gyro_bias_psd = Vector3d::Zero();
+  // The Gauss-Markov bias states, when the layout has them (StateLayout::gma, gmg).
   double accel_bias_tau = 3600.0;              // Gauss-Markov correlation time [s] (> 0)
   double gyro_bias_tau = 3600.0;               // Gauss-Markov correlation time [s] (> 0)
   Vector3d accel_bias_gm_sigma = Vector3d::Zero();  // Gauss-Markov steady sigma [m/s^2]
@@ -70,13 +78,12 @@ struct ImuNoiseModel {
 };
 
 /// Throws std::invalid_argument naming the member if a value is not usable
-/// (negative PSD or sigma, non-positive tau for a Gauss-Markov model, NaN).
+/// (negative PSD or sigma, non-positive tau, NaN).
 void validate(const ImuNoiseModel& imu);
 
-/// Driving PSD of the accelerometer / gyro bias states:
-/// random walk q, Gauss-Markov 2 sigma^2 / tau + q [(unit)^2/s].
-Vector3d accel_bias_driving_psd(const ImuNoiseModel& imu);
-Vector3d gyro_bias_driving_psd(const ImuNoiseModel& imu);
+/// Driving PSD of a first-order Gauss-Markov state of steady sigma and
+/// correlation time tau: 2 sigma^2 / tau (seed (15)).
+inline Vector3d gauss_markov_psd(const Vector3d& sigma, double tau) { return (2.0 / tau) * sigma.cwiseAbs2(); }
 
 template <int N>
 using SquareMatrix = Eigen::Matrix<double, N, N>;
@@ -89,6 +96,7 @@ struct LinearizationPoint {
   Vector3d w_ib_b = Vector3d::Zero();     // corrected angular rate w^_ib_b [rad/s]
   Matrix3d A_a = Matrix3d::Identity();    // (I + M^_a)^-1 of the applied estimate
   Matrix3d A_g = Matrix3d::Identity();    // (I + M^_g)^-1
+  Matrix3d G_g = Matrix3d::Zero();        // applied g-sensitivity estimate G^_g [rad/s per m/s^2]
 };
 
 /// Time averages over an interval of everything F is linear in, so that the
@@ -102,6 +110,7 @@ struct DynamicsAverages {
   Vector3d r_eb_e = Vector3d::Zero();                             // position of the gravity gradient [m]
   Matrix3d A_a = Matrix3d::Identity();                            // (I + M^_a)^-1
   Matrix3d A_g = Matrix3d::Identity();                            // (I + M^_g)^-1
+  Matrix3d G_g = Matrix3d::Zero();                                // applied G^_g [rad/s per m/s^2]
 };
 
 /// The averages of a single point (instantaneous F).
@@ -109,26 +118,29 @@ DynamicsAverages averages_at(const LinearizationPoint& p);
 
 /// Point of an INS state and the corrected increment over dt.
 LinearizationPoint linearization_point(const NavState& ins, const ImuIncrement& corrected, double dt,
-                                       const Matrix3d& A_a, const Matrix3d& A_g);
+                                       const Matrix3d& A_a, const Matrix3d& A_g,
+                                       const Matrix3d& G_g = Matrix3d::Zero());
 
 /// F23: gravity gradient d g_b_e / d r_eb_e [1/s^2] of the chosen model.
 Matrix3d gravity_gradient_model(const Vector3d& r_eb_e, GravityGradient model);
 
 /// Continuous-time F (N x N) from averages (see the header comment).
 template <int N>
-SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& imu, GravityGradient gravity);
+SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& imu, GravityGradient gravity,
+                               const StateLayout& L = standard_layout(N));
 
 /// Continuous-time F at a point.
 template <int N>
 SquareMatrix<N> error_dynamics(const LinearizationPoint& p, const ImuNoiseModel& imu,
-                               GravityGradient gravity = GravityGradient::full) {
-  return error_dynamics<N>(averages_at(p), imu, gravity);
+                               GravityGradient gravity = GravityGradient::full,
+                               const StateLayout& L = standard_layout(N)) {
+  return error_dynamics<N>(averages_at(p), imu, gravity, L);
 }
 
 /// Qc = G Qw G^T (N x N), the state-space noise PSD matrix at attitude C_b_e.
 template <int N>
 SquareMatrix<N> noise_density(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
-                              const ImuNoiseModel& imu);
+                              const ImuNoiseModel& imu, const StateLayout& L = standard_layout(N));
 
 /// The block structure every F of this model has (see the header comment):
 ///   F = [ Fnn  Fns ]   Fnn: 9 x 9 navigation block, Fns: 9 x S sensor columns,
@@ -145,7 +157,7 @@ struct ErrorDynamicsBlocks {
 /// The blocks of error_dynamics<N> (the same numbers; error_dynamics assembles them).
 template <int N>
 ErrorDynamicsBlocks<N> error_dynamics_blocks(const DynamicsAverages& m, const ImuNoiseModel& imu,
-                                             GravityGradient gravity);
+                                             GravityGradient gravity, const StateLayout& L = standard_layout(N));
 
 /// The non-zero blocks of noise_density<N>: Qc = blockdiag(att, vel, 0_3, diag(sensor)).
 template <int N>
@@ -158,7 +170,7 @@ struct NoiseDensityBlocks {
 
 template <int N>
 NoiseDensityBlocks<N> noise_density_blocks(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
-                                           const ImuNoiseModel& imu);
+                                           const ImuNoiseModel& imu, const StateLayout& L = standard_layout(N));
 
 /// A [I, diag(u), offdiag(u)] truncated to K = 3, 6 or 12 columns: the
 /// Jacobian of the corrected measurement error of one triad with respect to
@@ -177,14 +189,39 @@ Eigen::Matrix<double, 3, K> sensor_error_matrix(const Matrix3d& A, const Vector3
   return J;
 }
 
-/// Index in the N-state vector of the c-th of the K states of a triad
-/// (accelerometer: ba, sa, ma; gyro: bg, sg, mg).
-constexpr int accel_state_index(int c) { return c < 3 ? ix::ba + c : (c < 6 ? ix::sa + c - 3 : ix::ma + c - 6); }
-constexpr int gyro_state_index(int c) { return c < 3 ? ix::bg + c : (c < 6 ? ix::sg + c - 3 : ix::mg + c - 6); }
+/// Columns of the sensor states of one triad in F (and in H): for each state
+/// of the layout that drives the accelerometer (gyro) error, its index and
+/// its column of d(corrected measurement error) / d(state) [3 x 1]:
+/// A e_i for a bias or Gauss-Markov bias, A e_j u_j for a scale factor,
+/// A e_i u_j for M_ij, A e_i f_j for G_ij (gyro, u = w^, f = f^).
+/// visit(index, column) is called once per state.
+template <class Visit>
+void for_each_accel_column(const StateLayout& L, const Matrix3d& A_a, const Vector3d& f, Visit&& visit) {
+  for (int i = 0; i < 3; ++i) visit(ix::ba + i, Vector3d(A_a.col(i)));
+  if (L.gma >= 0)
+    for (int i = 0; i < 3; ++i) visit(L.gma + i, Vector3d(A_a.col(i)));
+  if (L.sa >= 0)
+    for (int j = 0; j < 3; ++j) visit(L.sa + j, Vector3d(A_a.col(j) * f(j)));
+  if (L.ma >= 0)
+    for (int k = 0; k < 6; ++k) visit(L.ma + k, Vector3d(A_a.col(offdiag_row[k]) * f(offdiag_col[k])));
+}
+template <class Visit>
+void for_each_gyro_column(const StateLayout& L, const Matrix3d& A_g, const Vector3d& w, const Vector3d& f,
+                          Visit&& visit) {
+  for (int i = 0; i < 3; ++i) visit(ix::bg + i, Vector3d(A_g.col(i)));
+  if (L.gmg >= 0)
+    for (int i = 0; i < 3; ++i) visit(L.gmg + i, Vector3d(A_g.col(i)));
+  if (L.sg >= 0)
+    for (int j = 0; j < 3; ++j) visit(L.sg + j, Vector3d(A_g.col(j) * w(j)));
+  if (L.mg >= 0)
+    for (int k = 0; k < 6; ++k) visit(L.mg + k, Vector3d(A_g.col(offdiag_row[k]) * w(offdiag_col[k])));
+  if (L.gg >= 0)
+    for (int k = 0; k < 9; ++k) visit(L.gg + k, Vector3d(A_g.col(k / 3) * f(k % 3)));
+}
 
 /// Propagates the APPLIED bias estimate with the model's deterministic
-/// dynamics over dt: b^ <- exp(-dt / tau) b^ for Gauss-Markov biases,
-/// unchanged for random walks. This keeps the residual state consistent with
+/// dynamics over dt: the Gauss-Markov parts b^_gm <- exp(-dt / tau) b^_gm,
+/// the rest unchanged. This keeps the residual state consistent with
 /// x' = -x / tau when the truth decays the same way (closed loop: otherwise the
 /// held estimate would become a residual the model does not describe).
 ImuErrorEstimate propagate_applied_estimate(const ImuErrorEstimate& applied, const ImuNoiseModel& imu, double dt);
@@ -226,7 +263,8 @@ class DynamicsAccumulator {
   double time() const { return time_; }  // [s]
   int steps() const { return steps_; }
   /// Averages over the block (requires time() > 0).
-  DynamicsAverages mean(const Vector3d& r_eb_e, const Matrix3d& A_a, const Matrix3d& A_g) const {
+  DynamicsAverages mean(const Vector3d& r_eb_e, const Matrix3d& A_a, const Matrix3d& A_g,
+                        const Matrix3d& G_g = Matrix3d::Zero()) const {
     DynamicsAverages m;
     const double inv_T = 1.0 / time_;
     m.C_b_e = int_C_ * inv_T;
@@ -238,6 +276,7 @@ class DynamicsAccumulator {
     m.r_eb_e = r_eb_e;
     m.A_a = A_a;
     m.A_g = A_g;
+    m.G_g = G_g;
     return m;
   }
 
@@ -403,7 +442,6 @@ StructuredTransition<N> structured_transition(const ErrorDynamicsBlocks<N>& F, d
   StructuredTransition<N> Phi;
   Phi.nn = F.Fnn * T;
   Phi.ns = F.Fns * T;
-  Phi.ss = F.fs * T;
   if (method == Discretization::trapezoidal) {
     const double h = 0.5 * T * T;
     const auto& Fnn = F.Fnn;
@@ -429,10 +467,11 @@ StructuredTransition<N> structured_transition(const ErrorDynamicsBlocks<N>& F, d
     G.template middleRows<3>(3).noalias() += F22 * Fvel;
     G.template bottomRows<3>() += Fvel;
     Phi.ns += h * G;
-    Phi.ss += h * F.fs.cwiseAbs2();
   }
   Phi.nn.diagonal().array() += 1.0;
-  Phi.ss.array() += 1.0;
+  // The diagonal sensor block exactly, for every method: exp(fs T) (1 for a
+  // random walk or constant, exp(-T / tau) for a Gauss-Markov state).
+  for (int i = 0; i < S; ++i) Phi.ss(i) = F.fs(i) == 0.0 ? 1.0 : std::exp(F.fs(i) * T);
   return Phi;
 }
 
@@ -532,13 +571,26 @@ void structured_transition_apply(Eigen::Matrix<double, N, 1>& x, const Structure
   x.template tail<S>() = x.template tail<S>().cwiseProduct(Phi.ss);
 }
 
-/// P += c Qc for the block-diagonal Qc of noise_density_blocks.
+/// Discrete variance of each sensor state over T from its driving PSD q and
+/// dynamics fs: q T for a random walk (fs = 0), exact for a Gauss-Markov
+/// state, q (1 - exp(2 fs T)) / (-2 fs) = sigma^2 (1 - exp(-2 T / tau)).
+template <int S>
+Eigen::Matrix<double, S, 1> sensor_noise(const Eigen::Matrix<double, S, 1>& q, const Eigen::Matrix<double, S, 1>& fs,
+                                         double T) {
+  Eigen::Matrix<double, S, 1> d;
+  for (int i = 0; i < S; ++i) d(i) = fs(i) == 0.0 ? q(i) * T : q(i) * std::expm1(2.0 * fs(i) * T) / (2.0 * fs(i));
+  return d;
+}
+
+/// P += c Qc for the navigation blocks of noise_density_blocks, and
+/// diag(P_ss) += sensor (a discrete sensor variance, sensor_noise).
 template <int N>
-void add_noise_density(SquareMatrix<N>& P, const NoiseDensityBlocks<N>& Qc, double c) {
+void add_noise_density(SquareMatrix<N>& P, const NoiseDensityBlocks<N>& Qc, double c,
+                       const Eigen::Matrix<double, N - 9, 1>& sensor) {
   constexpr int S = N - 9;
   P.template block<3, 3>(ix::att, ix::att) += c * Qc.att;
   P.template block<3, 3>(ix::vel, ix::vel) += c * Qc.vel;
-  P.template bottomRightCorner<S, S>().diagonal() += c * Qc.sensor;
+  P.template bottomRightCorner<S, S>().diagonal() += sensor;
 }
 
 /// One covariance block, P <- Phi P Phi^T + Q over T, by first_order (seed
@@ -553,15 +605,21 @@ template <int N>
                                                              const ErrorDynamicsBlocks<N>& F,
                                                              const NoiseDensityBlocks<N>& Qc, double T,
                                                              Discretization method) {
+  constexpr int S = N - 9;
   const StructuredTransition<N> Phi = structured_transition<N>(F, T, method);
   if (x) structured_transition_apply<N>(*x, Phi);
+  const Eigen::Matrix<double, S, 1> qd = sensor_noise<S>(Qc.sensor, F.fs, T);
   if (method == Discretization::trapezoidal) {
-    add_noise_density<N>(P, Qc, 0.5 * T);
+    // Half of each discrete sensor variance before the congruence, scaled so
+    // that the two halves sum to the exact value on the diagonal:
+    // h ps^2 + h = qd (h = qd / 2 for a random walk).
+    const Eigen::Matrix<double, S, 1> half = qd.cwiseQuotient((Phi.ss.cwiseAbs2().array() + 1.0).matrix());
+    add_noise_density<N>(P, Qc, 0.5 * T, half);
     structured_congruence_kernel<N>(P, Phi);
-    add_noise_density<N>(P, Qc, 0.5 * T);
+    add_noise_density<N>(P, Qc, 0.5 * T, half);
   } else {
     structured_congruence_kernel<N>(P, Phi);
-    add_noise_density<N>(P, Qc, T);
+    add_noise_density<N>(P, Qc, T, qd);
   }
 }
 #if defined(NAVMC_DISPATCH_AVX2)
@@ -584,26 +642,16 @@ void structured_predict(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x, cons
   detail::structured_predict_kernel<N>(P, x, F, Qc, T, method);
 }
 
-extern template SquareMatrix<15> error_dynamics<15>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
-extern template SquareMatrix<21> error_dynamics<21>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
-extern template SquareMatrix<33> error_dynamics<33>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient);
-extern template ErrorDynamicsBlocks<15> error_dynamics_blocks<15>(const DynamicsAverages&, const ImuNoiseModel&,
-                                                                  GravityGradient);
-extern template ErrorDynamicsBlocks<21> error_dynamics_blocks<21>(const DynamicsAverages&, const ImuNoiseModel&,
-                                                                  GravityGradient);
-extern template ErrorDynamicsBlocks<33> error_dynamics_blocks<33>(const DynamicsAverages&, const ImuNoiseModel&,
-                                                                  GravityGradient);
-extern template NoiseDensityBlocks<15> noise_density_blocks<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                                const ImuNoiseModel&);
-extern template NoiseDensityBlocks<21> noise_density_blocks<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                                const ImuNoiseModel&);
-extern template NoiseDensityBlocks<33> noise_density_blocks<33>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                                const ImuNoiseModel&);
-extern template SquareMatrix<15> noise_density<15>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                   const ImuNoiseModel&);
-extern template SquareMatrix<21> noise_density<21>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                   const ImuNoiseModel&);
-extern template SquareMatrix<33> noise_density<33>(const Matrix3d&, const Matrix3d&, const Matrix3d&,
-                                                   const ImuNoiseModel&);
+#define NAVMC_ERROR_MODEL_EXTERN(N)                                                                            \
+  extern template SquareMatrix<N> error_dynamics<N>(const DynamicsAverages&, const ImuNoiseModel&, GravityGradient, \
+                                                    const StateLayout&);                                            \
+  extern template ErrorDynamicsBlocks<N> error_dynamics_blocks<N>(const DynamicsAverages&, const ImuNoiseModel&,     \
+                                                                  GravityGradient, const StateLayout&);             \
+  extern template NoiseDensityBlocks<N> noise_density_blocks<N>(const Matrix3d&, const Matrix3d&, const Matrix3d&,   \
+                                                                const ImuNoiseModel&, const StateLayout&);          \
+  extern template SquareMatrix<N> noise_density<N>(const Matrix3d&, const Matrix3d&, const Matrix3d&,                \
+                                                   const ImuNoiseModel&, const StateLayout&);
+NAVMC_FOR_EACH_STATE_SIZE(NAVMC_ERROR_MODEL_EXTERN)
+#undef NAVMC_ERROR_MODEL_EXTERN
 
 }  // namespace navmc::nav

@@ -28,16 +28,21 @@ Matrix3d sensor_correction_matrix(const Matrix3d& M) {
 }
 
 ImuIncrement correct_increment(const ImuIncrement& measured, const Vector3d& b_a, const Vector3d& b_g,
-                               const Matrix3d& A_a, const Matrix3d& A_g, double dt) {
+                               const Matrix3d& A_a, const Matrix3d& A_g, double dt, const Matrix3d* G_g) {
   ImuIncrement c;
-  c.dv_ib_b.noalias() = A_a * (measured.dv_ib_b - b_a * dt);              // inverse of seed (4)
-  c.dtheta_ib_b.noalias() = A_g * (measured.dtheta_ib_b - b_g * dt);
+  c.dv_ib_b.noalias() = A_a * (measured.dv_ib_b - b_a * dt);  // inverse of seed (4)
+  if (G_g) {
+    const Vector3d gyro = measured.dtheta_ib_b - b_g * dt - *G_g * c.dv_ib_b;  // Groves (4.19)
+    c.dtheta_ib_b.noalias() = A_g * gyro;
+  } else {
+    c.dtheta_ib_b.noalias() = A_g * (measured.dtheta_ib_b - b_g * dt);
+  }
   return c;
 }
 
 ImuIncrement correct_increment(const ImuIncrement& measured, const ImuErrorEstimate& e, double dt) {
-  return correct_increment(measured, e.b_a, e.b_g, sensor_correction_matrix(e.M_a),
-                           sensor_correction_matrix(e.M_g), dt);
+  return correct_increment(measured, e.accel_bias(), e.gyro_bias(), sensor_correction_matrix(e.M_a),
+                           sensor_correction_matrix(e.M_g), dt, &e.G_g);
 }
 
 }  // namespace navmc::nav

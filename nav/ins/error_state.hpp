@@ -16,8 +16,14 @@
 //   33 states add
 //     ma  21..26  residual accelerometer cross-couplings, off-diag(M_a) [-]
 //     mg  27..32  residual gyro cross-couplings, off-diag(M_g) [-]
+//   42 states add
+//     gg  33..41  residual gyro g-sensitivity, G_g row-major [rad/s per m/s^2]
 //   Cross-coupling order = off-diagonal elements of M row-major:
 //   (0,1), (0,2), (1,0), (1,2), (2,0), (2,1)  (see offdiag_row / offdiag_col).
+//   Gauss-Markov bias states (filter.bias_model: gauss_markov) come after the
+//   estimated blocks: the bias is then b = b_c + b_gm, b_c a random constant
+//   (+ the bias random walk) and b_gm a first-order Gauss-Markov process, one
+//   state each per axis. Considered (Schmidt) blocks come last (StateLayout).
 //
 // * Navigation errors are "estimated minus true" (lecture slide "Pos, Vel,
 //   Force and Angular Rate Errors"):
@@ -30,8 +36,9 @@
 // * Sensor-error states are RESIDUAL sensor errors: "true sensor error minus
 //   the estimate already applied" (seed (12), (13)):
 //     x_ba = b_a - b^_a,  x_sa = diag(M_a - M^_a),  x_ma = offdiag(M_a - M^_a)
-//   (same for the gyro), where the sensors follow seed (4), Groves (4.18):
-//     f~ = b_a + (I + M_a) f + w_a,   w~ = b_g + (I + M_g) w + w_g.
+//   (same for the gyro; x_gg = G_g - G^_g), where the sensors follow seed (4),
+//   Groves (4.18), (4.19):
+//     f~ = b_a + (I + M_a) f + w_a,   w~ = b_g + (I + M_g) w + G_g f + w_g.
 //   The applied estimate is removed by inverting that model exactly
 //   (correct_increment):  f^ = (I + M^_a)^-1 (f~ - b^_a)
 //   (= f~ - b^_a - M^_a f~ to first order), and so the error of the corrected
@@ -56,27 +63,108 @@ namespace ix {
 constexpr int att = 0, vel = 3, pos = 6, ba = 9, bg = 12, sa = 15, sg = 18, ma = 21, mg = 27;
 }  // namespace ix
 
-/// Which sensor errors are estimated.
+/// Which sensor errors are estimated; each set includes the ones above it.
 enum class StateSet {
   biases,           // 15 states
   scale_factors,    // 21 states: + scale factors
   cross_couplings,  // 33 states: + scale factors + cross-couplings
+  g_sensitivity,    // 42 states: + scale factors + cross-couplings + gyro g-sensitivity G_g
 };
 
-/// Number of error states of a state set.
-constexpr int state_count(StateSet s) {
-  return s == StateSet::biases ? 15 : (s == StateSet::scale_factors ? 21 : 33);
+/// The eq. (4) terms beyond the biases, as flags: what a state set estimates,
+/// or what a Schmidt filter considers (FilterOptions::consider).
+enum SensorTerms : unsigned {
+  kNoTerms = 0,
+  kScaleFactorTerms = 1,     // diag(M_a), diag(M_g): 3 + 3 states
+  kCrossCouplingTerms = 2,   // offdiag(M_a), offdiag(M_g): 6 + 6 states
+  kGSensitivityTerms = 4,    // G_g, row-major: 9 states
+};
+
+/// The terms a state set estimates.
+constexpr unsigned estimated_terms(StateSet s) {
+  switch (s) {
+    case StateSet::biases:
+      return kNoTerms;
+    case StateSet::scale_factors:
+      return kScaleFactorTerms;
+    case StateSet::cross_couplings:
+      return kScaleFactorTerms | kCrossCouplingTerms;
+    case StateSet::g_sensitivity:
+      break;
+  }
+  return kScaleFactorTerms | kCrossCouplingTerms | kGSensitivityTerms;
 }
 
-/// The state set that has N states (N = 15, 21, 33).
-template <int N>
-constexpr StateSet state_set_of() {
-  static_assert(N == 15 || N == 21 || N == 33, "the error state has 15, 21 or 33 elements");
-  return N == 15 ? StateSet::biases : (N == 21 ? StateSet::scale_factors : StateSet::cross_couplings);
+/// Where each block of the error state sits (-1: not in the state). The
+/// navigation errors and the bias states come first (nav::ix), then the other
+/// ESTIMATED blocks in the order scale factors, cross-couplings, G_g,
+/// Gauss-Markov biases, then the CONSIDERED blocks (Schmidt 1966) in the order
+/// scale factors, cross-couplings, G_g. So states [0, estimated) are updated
+/// and fed back, states [estimated, size) only carry their covariance. The
+/// plain state sets keep the offsets of nav::ix.
+struct StateLayout {
+  int size = 15;       // N [-]
+  int estimated = 15;  // states below this index are estimated [-]
+  int sa = -1, sg = -1;    // scale factors, accelerometer / gyro (3 each)
+  int ma = -1, mg = -1;    // cross-couplings (6 each, offdiag order)
+  int gg = -1;             // gyro g-sensitivity G_g (9, row-major)
+  int gma = -1, gmg = -1;  // first-order Gauss-Markov biases beside the bias states (3 each)
+  constexpr int considered() const { return size - estimated; }
+  constexpr bool operator==(const StateLayout&) const = default;
+};
+
+/// The layout of a filter that estimates `states` (+ 6 Gauss-Markov bias
+/// states when gauss_markov) and considers the terms `consider` (terms the
+/// state set estimates are estimated, not considered).
+constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, unsigned consider = kNoTerms) {
+  StateLayout L;
+  const unsigned est = estimated_terms(states);
+  consider &= ~est;
+  int n = 15;
+  auto take = [&n](int count) {
+    const int at = n;
+    n += count;
+    return at;
+  };
+  auto place = [&](unsigned terms) {
+    if (terms & kScaleFactorTerms) {
+      L.sa = take(3);
+      L.sg = take(3);
+    }
+    if (terms & kCrossCouplingTerms) {
+      L.ma = take(6);
+      L.mg = take(6);
+    }
+    if (terms & kGSensitivityTerms) L.gg = take(9);
+  };
+  place(est);
+  if (gauss_markov) {
+    L.gma = take(3);
+    L.gmg = take(3);
+  }
+  L.estimated = n;
+  place(consider);
+  L.size = n;
+  return L;
 }
 
-/// Sensor-error states per sensor triad (accelerometer or gyro) for N states: 3, 6 or 12.
-constexpr int sensor_states_per_triad(int N) { return (N - 9) / 2; }
+/// Number of error states of a plain state set (no Gauss-Markov, no consider states).
+constexpr int state_count(StateSet s) { return state_layout(s).size; }
+
+/// The plain state set with N states (15, 21, 33, 42), as InsGnssFilter<N> has
+/// always meant; the default layout of the N-templated model functions.
+constexpr StateLayout standard_layout(int N) {
+  return state_layout(N == 15 ? StateSet::biases
+                              : (N == 21 ? StateSet::scale_factors
+                                         : (N == 33 ? StateSet::cross_couplings : StateSet::g_sensitivity)));
+}
+
+/// The state sizes a filter can be built with (every state set, with or
+/// without Gauss-Markov states, with any consider list); instantiated in
+/// nav/filter/ins_gnss_filter.cpp and dispatched at run time by the engine.
+inline constexpr int kStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48};
+/// X(N) for each of kStateSizes (explicit instantiations and run-time dispatch).
+#define NAVMC_FOR_EACH_STATE_SIZE(X) X(15) X(21) X(24) X(27) X(30) X(33) X(36) X(39) X(42) X(48)
 
 /// Row and column of the k-th cross-coupling element of M (row-major off-diagonal).
 inline constexpr int offdiag_row[6] = {0, 0, 1, 1, 2, 2};
@@ -97,10 +185,15 @@ NavState remove_nav_error(const NavState& estimate, const NavError& dx);
 /// Estimate of the IMU errors of seed (4), Groves (4.18): bias [m/s^2, rad/s]
 /// and M (diagonal = scale factor, off-diagonal = cross-coupling) [-].
 struct ImuErrorEstimate {
-  Vector3d b_a = Vector3d::Zero();  // accelerometer bias [m/s^2]
-  Vector3d b_g = Vector3d::Zero();  // gyro bias [rad/s]
-  Matrix3d M_a = Matrix3d::Zero();  // accelerometer scale factor / cross-coupling [-]
-  Matrix3d M_g = Matrix3d::Zero();  // gyro scale factor / cross-coupling [-]
+  Vector3d b_a = Vector3d::Zero();     // accelerometer bias: turn-on (+ random walk) part [m/s^2]
+  Vector3d b_g = Vector3d::Zero();     // gyro bias: turn-on (+ random walk) part [rad/s]
+  Vector3d b_a_gm = Vector3d::Zero();  // accelerometer bias: Gauss-Markov part [m/s^2]
+  Vector3d b_g_gm = Vector3d::Zero();  // gyro bias: Gauss-Markov part [rad/s]
+  Matrix3d M_a = Matrix3d::Zero();     // accelerometer scale factor / cross-coupling [-]
+  Matrix3d M_g = Matrix3d::Zero();     // gyro scale factor / cross-coupling [-]
+  Matrix3d G_g = Matrix3d::Zero();     // gyro g-sensitivity [rad/s per m/s^2], rows = gyros
+  Vector3d accel_bias() const { return b_a + b_a_gm; }  // total [m/s^2]
+  Vector3d gyro_bias() const { return b_g + b_g_gm; }   // total [rad/s]
 };
 
 /// (I + M)^-1: the matrix that removes a scale-factor / cross-coupling
@@ -110,33 +203,44 @@ struct ImuErrorEstimate {
 Matrix3d sensor_correction_matrix(const Matrix3d& M);
 
 /// Corrected increments: dv^ = (I + M^_a)^-1 (dv~ - b^_a dt),
-/// dtheta^ = (I + M^_g)^-1 (dtheta~ - b^_g dt): exact inverse of seed (4)
-/// without the noise, for rates constant over the interval.
+/// dtheta^ = (I + M^_g)^-1 (dtheta~ - b^_g dt - G^_g dv^): exact inverse of
+/// seed (4) without the noise, for rates constant over the interval (b^ the
+/// total bias estimate).
 ImuIncrement correct_increment(const ImuIncrement& measured, const ImuErrorEstimate& estimate, double dt);
 
-/// Same with precomputed A_a = (I + M^_a)^-1, A_g = (I + M^_g)^-1 (the filter's hot path).
+/// Same with precomputed total biases and A_a = (I + M^_a)^-1, A_g = (I + M^_g)^-1
+/// (the filter's hot path); G_g: nullptr when no g-sensitivity is estimated.
 ImuIncrement correct_increment(const ImuIncrement& measured, const Vector3d& b_a, const Vector3d& b_g,
-                               const Matrix3d& A_a, const Matrix3d& A_g, double dt);
+                               const Matrix3d& A_a, const Matrix3d& A_g, double dt,
+                               const Matrix3d* G_g = nullptr);
 
-/// The applied estimate plus the residual sensor states of x (indices 9..N-1):
-/// b += x_b, diag(M) += x_s, offdiag(M) += x_m. This is the closed-loop
-/// feedback of the sensor states and the filter's total sensor estimate.
+/// The applied estimate plus the ESTIMATED residual sensor states of x
+/// (layout L): b += x_b, b_gm += x_gm, diag(M) += x_s, offdiag(M) += x_m,
+/// G_g += x_gg. This is the closed-loop feedback of the sensor states and the
+/// filter's total sensor estimate. Considered states are never added.
 template <int N>
-ImuErrorEstimate add_sensor_states(const ImuErrorEstimate& applied, const Eigen::Matrix<double, N, 1>& x) {
-  static_assert(N == 15 || N == 21 || N == 33, "the error state has 15, 21 or 33 elements");
+ImuErrorEstimate add_sensor_states(const ImuErrorEstimate& applied, const Eigen::Matrix<double, N, 1>& x,
+                                   const StateLayout& L = standard_layout(N)) {
   ImuErrorEstimate e = applied;
+  auto estimated = [&L](int at) { return at >= 0 && at < L.estimated; };
   e.b_a += x.template segment<3>(ix::ba);
   e.b_g += x.template segment<3>(ix::bg);
-  if constexpr (N >= 21) {
-    e.M_a.diagonal() += x.template segment<3>(ix::sa);
-    e.M_g.diagonal() += x.template segment<3>(ix::sg);
+  if (estimated(L.gma)) {
+    e.b_a_gm += x.template segment<3>(L.gma);
+    e.b_g_gm += x.template segment<3>(L.gmg);
   }
-  if constexpr (N >= 33) {
+  if (estimated(L.sa)) {
+    e.M_a.diagonal() += x.template segment<3>(L.sa);
+    e.M_g.diagonal() += x.template segment<3>(L.sg);
+  }
+  if (estimated(L.ma)) {
     for (int k = 0; k < 6; ++k) {
-      e.M_a(offdiag_row[k], offdiag_col[k]) += x(ix::ma + k);
-      e.M_g(offdiag_row[k], offdiag_col[k]) += x(ix::mg + k);
+      e.M_a(offdiag_row[k], offdiag_col[k]) += x(L.ma + k);
+      e.M_g(offdiag_row[k], offdiag_col[k]) += x(L.mg + k);
     }
   }
+  if (estimated(L.gg))
+    for (int k = 0; k < 9; ++k) e.G_g(k / 3, k % 3) += x(L.gg + k);
   return e;
 }
 

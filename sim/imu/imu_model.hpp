@@ -148,6 +148,9 @@ class ImuSensor {
   /// next measure() will apply [m/s^2] / [rad/s].
   Vector3d accel_bias() const { return errors_.b_a + gm_a_ + rw_a_; }
   Vector3d gyro_bias() const { return errors_.b_g + gm_g_ + rw_g_; }
+  /// The Gauss-Markov (bias instability) part of it alone [m/s^2] / [rad/s].
+  const Vector3d& accel_gm_bias() const { return gm_a_; }
+  const Vector3d& gyro_gm_bias() const { return gm_g_; }
   /// Samples with at least one clamped axis (accelerometers or gyros).
   std::int64_t saturated_samples() const { return saturated_; }
   std::int64_t accel_saturated_samples() const { return saturated_a_; }

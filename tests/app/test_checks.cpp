@@ -164,9 +164,13 @@ TEST(ParseChecks, GroupsAxesAndRequiredStatesComeFromTheErrorGroupTable) {
       "  - {rms_over_sigma: gyro_cross_coupling, axis: zy, within: [0.5, 2]}\n"
       "  - {rms: velocity_ned, axis: vertical, below: 1 m/s}\n"
       "  - {nees: position, inside_share: 0.9}\n");
-  EXPECT_EQ(c[0].absent_hint, "estimated only with filter.states: scale_factors or cross_couplings");
+  EXPECT_EQ(c[0].absent_hint,
+            "estimated only with filter.states: scale_factors or cross_couplings or g_sensitivity, or considered "
+            "with filter.consider: [scale_factors]");
   EXPECT_NEAR(c[0].limit, 1e-4, 1e-18);
-  EXPECT_EQ(c[1].absent_hint, "estimated only with filter.states: cross_couplings");
+  EXPECT_EQ(c[1].absent_hint,
+            "estimated only with filter.states: cross_couplings or g_sensitivity, or considered with "
+            "filter.consider: [cross_couplings]");
   EXPECT_EQ(c[1].axis, 5);
   EXPECT_EQ(c[2].absent_hint, "");  // every filter estimates velocity
   EXPECT_EQ(c[2].axis_mode, Axis::vertical);

@@ -84,8 +84,8 @@ TEST(Beliefs, DefaultScenarioByHand) {
     expect_near_rel(b.config.imu.accel_bias_psd(i), 2 * gm_a * gm_a / 100.0, "accel bias PSD");
     expect_near_rel(b.config.imu.gyro_bias_psd(i), 2 * gm_g * gm_g / 100.0, "gyro bias PSD");
   }
-  EXPECT_EQ(b.config.imu.accel_bias_model, nav::BiasModel::random_walk);
-  EXPECT_EQ(b.config.imu.gyro_bias_model, nav::BiasModel::random_walk);
+  EXPECT_EQ(b.config.bias_model, nav::BiasModel::random_walk);
+  EXPECT_EQ(nav::state_layout(b.config).size, 15);
 
   // R: the receiver's NED position and velocity noise, squared.
   const Eigen::Vector3d rp(1.5, 1.5, 3.0);
@@ -96,22 +96,31 @@ TEST(Beliefs, DefaultScenarioByHand) {
 }
 
 TEST(Beliefs, GaussMarkovBiasStateAndGate) {
-  // The ideal preset has no turn-on bias, so gauss_markov is allowed; its
-  // states take the configured tau and steady sigma, and the PSD is the bias
-  // random walk's alone.
+  // Gauss-Markov states beside a turn-on bias: the bias state keeps the
+  // turn-on variance (and the bias random walk as its PSD), the Gauss-Markov
+  // states take the configured tau and steady sigma (P0 = sigma^2).
   const app::Scenario s = app::load_scenario(
       scenario("default.yaml"),
-      {"imu.preset=ideal", "imu.gyro.bias_instability.sigma=2 deg/h", "imu.gyro.bias_instability.correlation_time=300 s",
-       "imu.gyro.random_walk=0.1 deg/h/sqrt(h)", "filter.bias_model=gauss_markov", "filter.gate.probability=0.999",
-       "filter.use_velocity=false"});
+      {"imu.preset=ideal", "imu.gyro.bias.sigma=1 deg/h", "imu.gyro.bias_instability.sigma=2 deg/h",
+       "imu.gyro.bias_instability.correlation_time=300 s", "imu.gyro.random_walk=0.1 deg/h/sqrt(h)",
+       "filter.bias_model=gauss_markov", "filter.gate.probability=0.999", "filter.use_velocity=false"});
   const engine::FilterBeliefs b = engine::make_beliefs(s);
-  EXPECT_EQ(b.config.imu.gyro_bias_model, nav::BiasModel::gauss_markov);
+  EXPECT_EQ(b.config.bias_model, nav::BiasModel::gauss_markov);
+  const nav::StateLayout L = nav::state_layout(b.config);
+  EXPECT_EQ(L.size, 21);
+  EXPECT_EQ(L.gma, 15);
+  EXPECT_EQ(L.gmg, 18);
   EXPECT_EQ(b.config.imu.gyro_bias_tau, 300.0);
   for (int i = 0; i < 3; ++i) {
     expect_near_rel(b.config.imu.gyro_bias_gm_sigma(i), 2 * deg_per_h, "GM sigma");
     const double rrw = 0.1 * deg_per_h / 60.0;  // deg/h/sqrt(h) -> rad/s/sqrt(s)
     expect_near_rel(b.config.imu.gyro_bias_psd(i), rrw * rrw, "RRW PSD");
+    expect_near_rel(b.prior.gyro_bias(i), deg_per_h * deg_per_h, "turn-on variance");
+    expect_near_rel(b.prior.gyro_gm(i), 4 * deg_per_h * deg_per_h, "GM steady variance");
   }
+  const Eigen::Matrix<double, 21, 21> P0 = engine::initial_covariance<21>(b.prior, nav::C_e_n(0.7, 0.1), L);
+  expect_near_rel(P0(L.gmg + 1, L.gmg + 1), 4 * deg_per_h * deg_per_h, "P0 of the GM state");
+  expect_near_rel(P0(nav::ix::bg + 1, nav::ix::bg + 1), deg_per_h * deg_per_h, "P0 of the bias state");
   // Position only: 3 dof; the gate is the chi-square(3) 99.9% quantile, 16.266 (standard chi-square tables).
   EXPECT_FALSE(b.fuse_velocity);
   EXPECT_EQ(b.measurement_dim, 3);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,22 +28,28 @@ using units::deg;
 template <int N>
 using Vec = Eigen::Matrix<double, N, 1>;
 
-// The residual sensor states of an estimate, in the layout of error_state.hpp.
+// The residual sensor states of an estimate, in layout L (error_state.hpp).
 template <int N>
-Vec<N - 9> sensor_states(const ImuErrorEstimate& e) {
-  Vec<N - 9> s;
+Vec<N - 9> sensor_states(const ImuErrorEstimate& e, const StateLayout& L) {
+  Vec<N - 9> s = Vec<N - 9>::Zero();
   s.template segment<3>(ix::ba - 9) = e.b_a;
   s.template segment<3>(ix::bg - 9) = e.b_g;
-  if constexpr (N >= 21) {
-    s.template segment<3>(ix::sa - 9) = e.M_a.diagonal();
-    s.template segment<3>(ix::sg - 9) = e.M_g.diagonal();
+  if (L.gma >= 0) {
+    s.template segment<3>(L.gma - 9) = e.b_a_gm;
+    s.template segment<3>(L.gmg - 9) = e.b_g_gm;
   }
-  if constexpr (N >= 33) {
+  if (L.sa >= 0) {
+    s.template segment<3>(L.sa - 9) = e.M_a.diagonal();
+    s.template segment<3>(L.sg - 9) = e.M_g.diagonal();
+  }
+  if (L.ma >= 0) {
     for (int k = 0; k < 6; ++k) {
-      s(ix::ma - 9 + k) = e.M_a(offdiag_row[k], offdiag_col[k]);
-      s(ix::mg - 9 + k) = e.M_g(offdiag_row[k], offdiag_col[k]);
+      s(L.ma - 9 + k) = e.M_a(offdiag_row[k], offdiag_col[k]);
+      s(L.mg - 9 + k) = e.M_g(offdiag_row[k], offdiag_col[k]);
     }
   }
+  if (L.gg >= 0)
+    for (int k = 0; k < 9; ++k) s(L.gg - 9 + k) = e.G_g(k / 3, k % 3);
   return s;
 }
 
@@ -92,6 +99,9 @@ std::vector<Case> cases() {
     c.applied.b_g = Vector3d(-4e-5, 6e-5, -4e-5);
     c.applied.M_a << 5e-4, -3e-4, 2e-4, -1.5e-4, -6e-4, 2.5e-4, -2.5e-4, 1e-4, 4.5e-4;
     c.applied.M_g << 4e-4, -3e-4, 2.5e-4, 0.0, -3e-4, -1.5e-4, 0.0, 0.0, -3.5e-4;
+    c.applied.b_a_gm = Vector3d(2e-4, -1e-4, 3e-4);
+    c.applied.b_g_gm = Vector3d(1e-6, -2e-6, 1.5e-6);
+    c.applied.G_g << 1e-6, -2e-6, 5e-7, 3e-7, 1.5e-6, -1e-6, -4e-7, 8e-7, 2e-6;  // [rad/s per m/s^2]
     cs.push_back(c);
   }
   {  // aircraft, 250 m/s, manoeuvring, consumer-grade (percent-level) estimate applied
@@ -118,9 +128,9 @@ std::vector<Case> cases() {
 // with its own sensor errors. Sensor errors (truth and applied estimate) follow
 // the model's deterministic dynamics.
 template <int N>
-Vec<N> error_after(const Case& c, const Vec<N>& dx, double tau, const ImuNoiseModel& imu) {
+Vec<N> error_after(const Case& c, const Vec<N>& dx, double tau, const ImuNoiseModel& imu, const StateLayout& L) {
   const NavState truth0 = remove_nav_error(c.est, dx.template head<9>());
-  const ImuErrorEstimate truth_sensor = add_sensor_states<N>(c.applied, dx);
+  const ImuErrorEstimate truth_sensor = add_sensor_states<N>(c.applied, dx, L);
   ImuIncrement meas;
   meas.dtheta_ib_b = c.w_meas * tau;
   meas.dv_ib_b = c.f_meas * tau;
@@ -128,8 +138,8 @@ Vec<N> error_after(const Case& c, const Vec<N>& dx, double tau, const ImuNoiseMo
   const NavState truth1 = mechanize(truth0, correct_increment(meas, truth_sensor, tau), tau);
   Vec<N> e;
   e.template head<9>() = nav_error(est1, truth1);
-  e.template tail<N - 9>() = sensor_states<N>(propagate_applied_estimate(truth_sensor, imu, tau)) -
-                             sensor_states<N>(propagate_applied_estimate(c.applied, imu, tau));
+  e.template tail<N - 9>() = sensor_states<N>(propagate_applied_estimate(truth_sensor, imu, tau), L) -
+                             sensor_states<N>(propagate_applied_estimate(c.applied, imu, tau), L);
   return e;
 }
 
@@ -140,7 +150,7 @@ Vec<N> error_after(const Case& c, const Vec<N>& dx, double tau, const ImuNoiseMo
 // position perturbation keeps the gravity-gradient response (3e-6 s^-2 * 1e3 m
 // * 0.1 s = 3e-4 m/s) 1e10 above the velocity rounding (eps * 250 m/s).
 template <int N>
-Vec<N> perturbation_steps() {
+Vec<N> perturbation_steps(const StateLayout& L) {
   Vec<N> h;
   h.template segment<3>(ix::att).setConstant(1e-4);  // [rad]
   h.template segment<3>(ix::vel).setConstant(0.1);   // [m/s]
@@ -148,6 +158,11 @@ Vec<N> perturbation_steps() {
   h.template segment<3>(ix::ba).setConstant(1e-3);   // [m/s^2]
   h.template segment<3>(ix::bg).setConstant(1e-5);   // [rad/s]
   for (int i = 15; i < N; ++i) h(i) = 1e-4;          // scale factors, cross-couplings [-]
+  if (L.gma >= 0) {
+    h.template segment<3>(L.gma).setConstant(1e-3);  // [m/s^2]
+    h.template segment<3>(L.gmg).setConstant(1e-5);  // [rad/s]
+  }
+  if (L.gg >= 0) h.template segment<9>(L.gg).setConstant(1e-5);  // [rad/s per m/s^2]
   return h;
 }
 
@@ -156,11 +171,11 @@ Vec<N> perturbation_steps() {
 // then one Richardson step (4 D(tau/2) - D(tau)) / 3 = F + O(tau^4). With
 // tau = 0.1 s and body rates up to 0.4 rad/s, (w tau)^4 ~ 2e-6.
 template <int N>
-SquareMatrix<N> numerical_F(const Case& c, const ImuNoiseModel& imu) {
-  const Vec<N> h = perturbation_steps<N>();
+SquareMatrix<N> numerical_F(const Case& c, const ImuNoiseModel& imu, const StateLayout& L) {
+  const Vec<N> h = perturbation_steps<N>(L);
   auto D = [&](double tau) {
-    const auto fp = [&](const Vec<N>& dx) { return error_after<N>(c, dx, tau, imu); };
-    const auto fm = [&](const Vec<N>& dx) { return error_after<N>(c, dx, -tau, imu); };
+    const auto fp = [&](const Vec<N>& dx) { return error_after<N>(c, dx, tau, imu, L); };
+    const auto fm = [&](const Vec<N>& dx) { return error_after<N>(c, dx, -tau, imu, L); };
     const SquareMatrix<N> Jp = test::numerical_jacobian<N, N>(fp, Vec<N>::Zero().eval(), h);
     const SquareMatrix<N> Jm = test::numerical_jacobian<N, N>(fm, Vec<N>::Zero().eval(), h);
     return SquareMatrix<N>((Jp - Jm) / (2.0 * tau));
@@ -169,10 +184,12 @@ SquareMatrix<N> numerical_F(const Case& c, const ImuNoiseModel& imu) {
   return (4.0 * D(0.5 * tau) - D(tau)) / 3.0;
 }
 
-std::vector<int> block_starts(int N) {
-  std::vector<int> b = {0, 3, 6, 9, 12, 15};
-  if (N >= 21) b.insert(b.end(), {18, 21});
-  if (N >= 33) b.insert(b.end(), {27, 33});
+std::vector<int> block_starts(const StateLayout& L) {
+  std::vector<int> b = {0, 3, 6, 9, 12};
+  for (const int at : {L.sa, L.sg, L.ma, L.mg, L.gg, L.gma, L.gmg})
+    if (at >= 0) b.push_back(at);
+  std::sort(b.begin(), b.end());
+  b.push_back(L.size);
   return b;
 }
 
@@ -182,8 +199,8 @@ std::vector<int> block_starts(int N) {
 // smallest non-zero scaled coupling (Earth rate, 7e-5 s^-1).
 template <int N>
 void expect_F_matches(const SquareMatrix<N>& F, const SquareMatrix<N>& Fn, const Vec<N>& h, const std::string& what,
-                      double* worst_rel) {
-  const std::vector<int> b = block_starts(N);
+                      double* worst_rel, const StateLayout& L) {
+  const std::vector<int> b = block_starts(L);
   for (size_t bi = 0; bi + 1 < b.size(); ++bi)
     for (size_t bj = 0; bj + 1 < b.size(); ++bj) {
       const int r0 = b[bi], nr = b[bi + 1] - b[bi], c0 = b[bj], nc = b[bj + 1] - b[bj];
@@ -204,52 +221,160 @@ void expect_F_matches(const SquareMatrix<N>& F, const SquareMatrix<N>& Fn, const
     }
 }
 
-ImuNoiseModel bias_model(BiasModel m) {
+ImuNoiseModel bias_taus() {
   ImuNoiseModel imu;
-  imu.accel_bias_model = m;
-  imu.gyro_bias_model = m;
   imu.accel_bias_tau = 300.0;
   imu.gyro_bias_tau = 600.0;
   return imu;
 }
 
+// F of layout L against the numerical Jacobian of the mechanization, in every case.
 template <int N>
-void check_F_all_cases() {
+void check_F_all_cases(const StateLayout& L, const std::string& name) {
+  ASSERT_EQ(L.size, N);
+  ASSERT_EQ(L.considered(), 0);  // the numerical truth feeds back every state (add_sensor_states)
   double worst = 0.0;
-  for (const BiasModel bm : {BiasModel::random_walk, BiasModel::gauss_markov}) {
-    const ImuNoiseModel imu = bias_model(bm);
-    for (const Case& c : cases()) {
-      ImuIncrement meas;
-      meas.dtheta_ib_b = c.w_meas;
-      meas.dv_ib_b = c.f_meas;
-      const ImuIncrement corrected = correct_increment(meas, c.applied, 1.0);  // rates over 1 s
-      const LinearizationPoint p = linearization_point(c.est, corrected, 1.0, sensor_correction_matrix(c.applied.M_a),
-                                                       sensor_correction_matrix(c.applied.M_g));
-      const SquareMatrix<N> F = error_dynamics<N>(p, imu, GravityGradient::full);
-      const SquareMatrix<N> Fn = numerical_F<N>(c, imu);
-      const std::string what = "N=" + std::to_string(N) + " " + c.name +
-                               (bm == BiasModel::random_walk ? " random_walk" : " gauss_markov");
-      expect_F_matches<N>(F, Fn, perturbation_steps<N>(), what, &worst);
-    }
+  const ImuNoiseModel imu = bias_taus();
+  for (const Case& c : cases()) {
+    ImuIncrement meas;
+    meas.dtheta_ib_b = c.w_meas;
+    meas.dv_ib_b = c.f_meas;
+    const ImuIncrement corrected = correct_increment(meas, c.applied, 1.0);  // rates over 1 s
+    const LinearizationPoint p = linearization_point(c.est, corrected, 1.0, sensor_correction_matrix(c.applied.M_a),
+                                                     sensor_correction_matrix(c.applied.M_g), c.applied.G_g);
+    const SquareMatrix<N> F = error_dynamics<N>(p, imu, GravityGradient::full, L);
+    const SquareMatrix<N> Fn = numerical_F<N>(c, imu, L);
+    expect_F_matches<N>(F, Fn, perturbation_steps<N>(L), name + " " + c.name, &worst, L);
   }
-  ::testing::Test::RecordProperty("worst_relative_block_error_N" + std::to_string(N), std::to_string(worst));
-  std::printf("N=%d: worst relative block error of F vs numerical %.3g\n", N, worst);
+  ::testing::Test::RecordProperty("worst_relative_block_error_" + name, std::to_string(worst));
+  std::printf("%s: worst relative block error of F vs numerical %.3g\n", name.c_str(), worst);
 }
 
-TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization15) { check_F_all_cases<15>(); }
-TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization21) { check_F_all_cases<21>(); }
-TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization33) { check_F_all_cases<33>(); }
+TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization15) { check_F_all_cases<15>(standard_layout(15), "N=15"); }
+TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization21) { check_F_all_cases<21>(standard_layout(21), "N=21"); }
+TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization33) { check_F_all_cases<33>(standard_layout(33), "N=33"); }
+TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanizationGSensitivity42) {
+  check_F_all_cases<42>(state_layout(StateSet::g_sensitivity), "N=42 g_sensitivity");
+}
+TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanizationGaussMarkov21) {
+  check_F_all_cases<21>(state_layout(StateSet::biases, true), "N=21 biases+gauss_markov");
+}
+TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanizationGaussMarkov48) {
+  check_F_all_cases<48>(state_layout(StateSet::g_sensitivity, true), "N=48 g_sensitivity+gauss_markov");
+}
+
+// Consider states enter F as the same terms estimated would: a 15-state
+// filter considering every term has the F of the 42-state filter (the
+// considered blocks sit in the estimated order), and its layout says which
+// states are estimated.
+TEST(ErrorDynamics, ConsiderLayoutHasTheFOfTheEstimatedTerms) {
+  const StateLayout Lc = state_layout(StateSet::biases, false, kScaleFactorTerms | kCrossCouplingTerms | kGSensitivityTerms);
+  const StateLayout Le = state_layout(StateSet::g_sensitivity);
+  EXPECT_EQ(Lc.size, 42);
+  EXPECT_EQ(Lc.estimated, 15);
+  EXPECT_EQ(Lc.considered(), 27);
+  EXPECT_EQ(Le.estimated, 42);
+  EXPECT_EQ(Lc.sa, Le.sa);
+  EXPECT_EQ(Lc.gg, Le.gg);
+  const Case c = cases()[2];
+  ImuIncrement meas;
+  meas.dtheta_ib_b = c.w_meas;
+  meas.dv_ib_b = c.f_meas;
+  const LinearizationPoint p =
+      linearization_point(c.est, correct_increment(meas, c.applied, 1.0), 1.0, sensor_correction_matrix(c.applied.M_a),
+                          sensor_correction_matrix(c.applied.M_g));
+  EXPECT_EQ(error_dynamics<42>(p, bias_taus(), GravityGradient::full, Lc),
+            error_dynamics<42>(p, bias_taus(), GravityGradient::full, Le));
+  // With estimated scale factors, considered cross-couplings follow them.
+  const StateLayout L2 = state_layout(StateSet::scale_factors, true, kCrossCouplingTerms);
+  EXPECT_EQ(L2.size, 39);
+  EXPECT_EQ(L2.estimated, 27);
+  EXPECT_EQ(L2.gma, 21);
+  EXPECT_EQ(L2.ma, 27);
+  // A term the state set estimates is not also considered.
+  EXPECT_EQ(state_layout(StateSet::cross_couplings, false, kScaleFactorTerms), state_layout(StateSet::cross_couplings));
+}
+
+// Every size a layout can have is instantiated (kStateSizes).
+TEST(StateLayout, EverySizeIsInstantiated) {
+  for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
+    for (const bool gm : {false, true})
+      for (unsigned consider = 0; consider < 8; ++consider) {
+        const int n = state_layout(st, gm, consider).size;
+        EXPECT_NE(std::find(std::begin(kStateSizes), std::end(kStateSizes), n), std::end(kStateSizes)) << n;
+      }
+}
 
 TEST(ErrorDynamics, GaussMarkovAndRandomWalkSensorBlocks) {
   LinearizationPoint p;
   p.r_eb_e = geodetic_to_ecef({0.3, 0.2, 0.0});
-  ImuNoiseModel imu = bias_model(BiasModel::gauss_markov);
-  const SquareMatrix<33> F = error_dynamics<33>(p, imu);
-  EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::ba, ix::ba)), Matrix3d((-1.0 / 300.0) * Matrix3d::Identity()));
-  EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::bg, ix::bg)), Matrix3d((-1.0 / 600.0) * Matrix3d::Identity()));
-  EXPECT_NEAR(F.bottomRows<33 - 9>().norm(), std::sqrt(3.0 / (300.0 * 300.0) + 3.0 / (600.0 * 600.0)), 1e-18);
-  imu = bias_model(BiasModel::random_walk);
+  const ImuNoiseModel imu = bias_taus();
+  const StateLayout L = state_layout(StateSet::cross_couplings, true);
+  const SquareMatrix<39> F = error_dynamics<39>(p, imu, GravityGradient::full, L);
+  EXPECT_EQ(Matrix3d(F.block<3, 3>(L.gma, L.gma)), Matrix3d((-1.0 / 300.0) * Matrix3d::Identity()));
+  EXPECT_EQ(Matrix3d(F.block<3, 3>(L.gmg, L.gmg)), Matrix3d((-1.0 / 600.0) * Matrix3d::Identity()));
+  // The bias states beside them are random constants / random walks.
+  EXPECT_NEAR(F.bottomRows<39 - 9>().norm(), std::sqrt(3.0 / (300.0 * 300.0) + 3.0 / (600.0 * 600.0)), 1e-18);
+  // The Gauss-Markov states enter the navigation errors exactly as the bias does.
+  EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::vel, L.gma)), Matrix3d(F.block<3, 3>(ix::vel, ix::ba)));
+  EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::att, L.gmg)), Matrix3d(F.block<3, 3>(ix::att, ix::bg)));
   EXPECT_EQ(error_dynamics<33>(p, imu).bottomRows<33 - 9>().norm(), 0.0);
+}
+
+// A Gauss-Markov bias state of the filter, discretized as the filter does
+// (structured_predict over blocks of T = 0.2 s, 20 steps at 100 Hz):
+//  * its covariance converges to the steady sigma^2 whatever the prior, and
+//    the lag-m covariance Phi^m P is sigma^2 exp(-m T / tau) (exact
+//    discretization: exp(-T / tau) and sigma^2 (1 - exp(-2 T / tau)));
+//  * a long single-state run x <- Phi x + sqrt(Q) n has sample variance
+//    sigma^2 and autocorrelation exp(-|dt| / tau) within 4 standard errors
+//    (Bartlett: se of a sample autocorrelation of an AR(1) over n_eff =
+//    duration / (2 tau) independent stretches ~ sqrt((1 + rho^2) / n_eff)).
+TEST(GaussMarkovState, StationaryVarianceAndAutocorrelation) {
+  constexpr int N = 21;
+  const StateLayout L = state_layout(StateSet::biases, true);
+  ImuNoiseModel imu;
+  imu.gyro_bias_tau = 100.0;
+  imu.gyro_bias_gm_sigma.setConstant(3.5 * deg / 3600.0);
+  imu.accel_bias_tau = 100.0;
+  imu.accel_bias_gm_sigma.setConstant(5e-5);
+  LinearizationPoint p;
+  p.r_eb_e = geodetic_to_ecef({0.8, 0.1, 0.0});
+  const DynamicsAverages avg = averages_at(p);
+  const ErrorDynamicsBlocks<N> F = error_dynamics_blocks<N>(avg, imu, GravityGradient::full, L);
+  const NoiseDensityBlocks<N> Qc = noise_density_blocks<N>(p.C_b_e, p.A_a, p.A_g, imu, L);
+  const double T = 0.2, sigma = imu.gyro_bias_gm_sigma(0), tau = imu.gyro_bias_tau;
+  const int g = L.gmg;
+  SquareMatrix<N> P = SquareMatrix<N>::Identity() * 1e-12;
+  P(g, g) = 25.0 * sigma * sigma;  // a prior far from the steady state
+  for (int k = 0; k < 20000; ++k) structured_predict<N>(P, nullptr, F, Qc, T, Discretization::first_order);  // 40 tau
+  EXPECT_NEAR(P(g, g) / (sigma * sigma), 1.0, 1e-12);
+  const StructuredTransition<N> Phi = structured_transition<N>(F, T, Discretization::first_order);
+  const double phi = Phi.ss(g - 9);
+  for (const int m : {1, 250, 500, 1000})  // lags 0.2 s .. 200 s
+    EXPECT_NEAR(std::pow(phi, m), std::exp(-m * T / tau), 1e-12 * std::exp(-m * T / tau)) << m;
+  // The long run, from the steady state.
+  const double q = sensor_noise<N - 9>(Qc.sensor, F.fs, T)(g - 9);
+  std::mt19937_64 gen(12345);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 2000000;  // 4e5 s = 4000 tau
+  std::vector<double> x(static_cast<std::size_t>(n));
+  x[0] = sigma * normal(gen);
+  for (int k = 1; k < n; ++k) x[k] = phi * x[k - 1] + std::sqrt(q) * normal(gen);
+  double var = 0.0;
+  for (const double v : x) var += v * v;
+  var /= n;
+  const double n_eff = n * T / (2.0 * tau);
+  EXPECT_NEAR(var / (sigma * sigma), 1.0, 4.0 * std::sqrt(2.0 / n_eff));
+  for (const int m : {250, 500, 1000}) {
+    double c = 0.0;
+    for (int k = m; k < n; ++k) c += x[k] * x[k - m];
+    const double rho = c / (n - m) / var, expected = std::exp(-m * T / tau);
+    EXPECT_NEAR(rho, expected, 4.0 * std::sqrt((1.0 + expected * expected) / n_eff)) << "lag " << m * T << " s";
+  }
+  // The bias state beside it is a random constant here: no process noise, no decay.
+  EXPECT_EQ(Phi.ss(ix::bg - 9), 1.0);
+  EXPECT_EQ(P(ix::bg, ix::bg), 1e-12);
 }
 
 // The block averages the filter accumulates give exactly the F of the point
@@ -298,36 +423,35 @@ TEST(NoiseDensity, BlocksAndGaussMarkovDrivingPsd) {
   ImuNoiseModel imu;
   imu.accel_noise = Vector3d(1e-3, 2e-3, 3e-3);
   imu.gyro_noise = Vector3d(1e-5, 1e-5, 1e-5);
-  imu.accel_bias_model = BiasModel::gauss_markov;
   imu.accel_bias_tau = 100.0;
   imu.accel_bias_gm_sigma = Vector3d(1e-3, 2e-3, 3e-3);
   imu.gyro_bias_psd = Vector3d(4e-14, 4e-14, 4e-14);
   imu.accel_scale_psd = Vector3d::Constant(1e-12);
   imu.gyro_cross_psd.setConstant(2e-12);
   const Matrix3d C = euler_to_dcm(Vector3d(0.1, 0.2, 0.3));
-  const SquareMatrix<33> Qc = noise_density<33>(C, Matrix3d::Identity(), Matrix3d::Identity(), imu);
+  imu.accel_bias_psd = Vector3d::Constant(3e-9);
+  const StateLayout L = state_layout(StateSet::cross_couplings, true);
+  const SquareMatrix<39> Qc = noise_density<39>(C, Matrix3d::Identity(), Matrix3d::Identity(), imu, L);
   // Isotropic gyro noise: C n^2 I C^T = n^2 I (seed (28)).
   EXPECT_LT((Qc.block<3, 3>(ix::att, ix::att) - 1e-10 * Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-24);
   const Matrix3d Qv = C * Vector3d(1e-6, 4e-6, 9e-6).asDiagonal() * C.transpose();
   EXPECT_LT((Qc.block<3, 3>(ix::vel, ix::vel) - Qv).cwiseAbs().maxCoeff(), 1e-20);
   for (int i = 0; i < 3; ++i) {
     const double sigma = imu.accel_bias_gm_sigma(i);
-    EXPECT_DOUBLE_EQ(Qc(ix::ba + i, ix::ba + i), 2.0 * sigma * sigma / 100.0);  // 2 sigma^2 / tau
+    EXPECT_DOUBLE_EQ(Qc(L.gma + i, L.gma + i), 2.0 * sigma * sigma / 100.0);  // 2 sigma^2 / tau
+    EXPECT_DOUBLE_EQ(Qc(L.gmg + i, L.gmg + i), 0.0);
+    EXPECT_DOUBLE_EQ(Qc(ix::ba + i, ix::ba + i), 3e-9);  // the bias state's own random walk
     EXPECT_DOUBLE_EQ(Qc(ix::bg + i, ix::bg + i), 4e-14);
     EXPECT_DOUBLE_EQ(Qc(ix::sa + i, ix::sa + i), 1e-12);
     EXPECT_DOUBLE_EQ(Qc(ix::sg + i, ix::sg + i), 0.0);
   }
   for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(Qc(ix::mg + k, ix::mg + k), 2e-12);
-  // A random-walk PSD given with a Gauss-Markov model adds to the driving noise.
-  imu.accel_bias_psd = Vector3d::Constant(3e-9);
-  EXPECT_DOUBLE_EQ(accel_bias_driving_psd(imu)(1), 2.0 * 4e-6 / 100.0 + 3e-9);
   EXPECT_EQ((Qc - Qc.transpose()).norm(), 0.0);
 }
 
 TEST(NoiseModel, ValidateRejectsBadValues) {
   ImuNoiseModel imu;
   EXPECT_NO_THROW(validate(imu));
-  imu.gyro_bias_model = BiasModel::gauss_markov;
   imu.gyro_bias_tau = 0.0;
   EXPECT_THROW(validate(imu), std::invalid_argument);
   imu.gyro_bias_tau = 10.0;

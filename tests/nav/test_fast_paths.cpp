@@ -56,11 +56,10 @@ DynamicsAverages manoeuvring_point() {
   return averages_at(p);
 }
 
-ImuNoiseModel noise(BiasModel m) {
+ImuNoiseModel noise() {
   ImuNoiseModel imu;
   imu.accel_noise = Vector3d(1e-3, 2e-3, 3e-3);
   imu.gyro_noise = Vector3d(1e-5, 2e-5, 1.5e-5);
-  imu.accel_bias_model = imu.gyro_bias_model = m;
   imu.accel_bias_psd.setConstant(1e-10);
   imu.gyro_bias_psd.setConstant(1e-14);
   imu.accel_bias_tau = 300.0;
@@ -81,52 +80,84 @@ double relative_difference(const SquareMatrix<N>& A, const SquareMatrix<N>& B) {
   return ((A - B).array() / (sd * sd.transpose()).array()).abs().maxCoeff();
 }
 
+// The dense reference of one covariance block: discretize() of the dense F
+// and Qc, with the diagonal sensor block taken exactly (Phi_ss = exp(fs T),
+// discrete variance sensor_noise), as the structured path defines it; for
+// trapezoidal, Q = Phi Qh Phi^T + Qh with Qh = (Qc_nav T / 2, half of each
+// exact sensor variance in the proportion h ps^2 + h = qd).
 template <int N>
-void check_structured_predict() {
-  const DynamicsAverages avg = manoeuvring_point();
-  for (const BiasModel bm : {BiasModel::random_walk, BiasModel::gauss_markov}) {
-    const ImuNoiseModel imu = noise(bm);
-    const ErrorDynamicsBlocks<N> Fb = error_dynamics_blocks<N>(avg, imu, GravityGradient::full);
-    const SquareMatrix<N> F = error_dynamics<N>(avg, imu, GravityGradient::full);
-    const NoiseDensityBlocks<N> Qb = noise_density_blocks<N>(avg.C_b_e, avg.A_a, avg.A_g, imu);
-    const SquareMatrix<N> Qc = noise_density<N>(avg.C_b_e, avg.A_a, avg.A_g, imu);
-    for (const Discretization method : {Discretization::first_order, Discretization::trapezoidal}) {
-      for (const double T : {0.01, 0.1, 1.0}) {
-        const std::string what = "N=" + std::to_string(N) + " T=" + std::to_string(T) +
-                                 (method == Discretization::first_order ? " first_order" : " trapezoidal") +
-                                 (bm == BiasModel::random_walk ? " random_walk" : " gauss_markov");
-        // Reference: dense Phi and Q, dense predict.
-        const DiscreteModel<N> d = discretize<N>(F, Qc, T, method);
-        SquareMatrix<N> P_ref = test_covariance<N>();
-        Eigen::Matrix<double, N, 1> x_ref = P_ref.col(2) / P_ref(2, 2);
-        predict<N>(x_ref, P_ref, d.Phi, d.Q);
-        // Structured.
-        EXPECT_LT((dense<N>(structured_transition<N>(Fb, T, method)) - d.Phi).cwiseAbs().maxCoeff(), 1e-15)
-            << what;
-        SquareMatrix<N> P = test_covariance<N>();
-        Eigen::Matrix<double, N, 1> x = P.col(2) / P(2, 2);
-        structured_predict<N>(P, &x, Fb, Qb, T, method);
-        EXPECT_LT(relative_difference<N>(P, P_ref), 1e-13) << what;
-        EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0) << what;
-        EXPECT_LT((x - x_ref).norm(), 1e-14 * x_ref.norm()) << what;
-      }
-    }
-    // Van Loan: exp(F T) keeps the structure exactly (zeros stay zeros), so
-    // the structured congruence loses nothing.
-    const DiscreteModel<N> vl = discretize<N>(F, Qc, 1.0, Discretization::van_loan);
-    EXPECT_EQ(dense<N>(structured_transition<N>(vl.Phi)), vl.Phi);
-    SquareMatrix<N> P_ref = test_covariance<N>();
-    predict_covariance<N>(P_ref, vl.Phi, vl.Q);
-    SquareMatrix<N> P = test_covariance<N>();
-    structured_congruence<N>(P, structured_transition<N>(vl.Phi));
-    P += vl.Q;
-    EXPECT_LT(relative_difference<N>(P, P_ref), 1e-13);
+DiscreteModel<N> dense_reference(const SquareMatrix<N>& F, const SquareMatrix<N>& Qc, double T, Discretization method) {
+  constexpr int S = N - 9;
+  DiscreteModel<N> d = discretize<N>(F, Qc, T, method);
+  const Eigen::Matrix<double, S, 1> fs = F.template bottomRightCorner<S, S>().diagonal();
+  const Eigen::Matrix<double, S, 1> q = Qc.template bottomRightCorner<S, S>().diagonal();
+  Eigen::Matrix<double, S, 1> ps, qd;
+  for (int i = 0; i < S; ++i) {
+    ps(i) = std::exp(fs(i) * T);
+    qd(i) = fs(i) == 0.0 ? q(i) * T : q(i) * (1.0 - std::exp(2.0 * fs(i) * T)) / (-2.0 * fs(i));
   }
+  d.Phi.template bottomRightCorner<S, S>().diagonal() = ps;
+  if (method == Discretization::first_order) {
+    d.Q.template bottomRightCorner<S, S>().diagonal() = qd;
+  } else {
+    SquareMatrix<N> Qh = Qc * (0.5 * T);
+    Qh.template bottomRightCorner<S, S>().diagonal() = qd.cwiseQuotient((ps.cwiseAbs2().array() + 1.0).matrix());
+    d.Q = d.Phi * Qh * d.Phi.transpose() + Qh;
+  }
+  return d;
 }
 
-TEST(StructuredPropagation, MatchesDensePredict15) { check_structured_predict<15>(); }
-TEST(StructuredPropagation, MatchesDensePredict21) { check_structured_predict<21>(); }
-TEST(StructuredPropagation, MatchesDensePredict33) { check_structured_predict<33>(); }
+template <int N>
+void check_structured_predict(const StateLayout& L, const std::string& name) {
+  const DynamicsAverages avg = manoeuvring_point();
+  const ImuNoiseModel imu = noise();
+  const ErrorDynamicsBlocks<N> Fb = error_dynamics_blocks<N>(avg, imu, GravityGradient::full, L);
+  const SquareMatrix<N> F = error_dynamics<N>(avg, imu, GravityGradient::full, L);
+  const NoiseDensityBlocks<N> Qb = noise_density_blocks<N>(avg.C_b_e, avg.A_a, avg.A_g, imu, L);
+  const SquareMatrix<N> Qc = noise_density<N>(avg.C_b_e, avg.A_a, avg.A_g, imu, L);
+  for (const Discretization method : {Discretization::first_order, Discretization::trapezoidal}) {
+    for (const double T : {0.01, 0.1, 1.0}) {
+      const std::string what = name + " T=" + std::to_string(T) +
+                               (method == Discretization::first_order ? " first_order" : " trapezoidal");
+      // Reference: dense Phi and Q, dense predict.
+      const DiscreteModel<N> d = dense_reference<N>(F, Qc, T, method);
+      SquareMatrix<N> P_ref = test_covariance<N>();
+      Eigen::Matrix<double, N, 1> x_ref = P_ref.col(2) / P_ref(2, 2);
+      predict<N>(x_ref, P_ref, d.Phi, d.Q);
+      // Structured.
+      EXPECT_LT((dense<N>(structured_transition<N>(Fb, T, method)) - d.Phi).cwiseAbs().maxCoeff(), 1e-15) << what;
+      SquareMatrix<N> P = test_covariance<N>();
+      Eigen::Matrix<double, N, 1> x = P.col(2) / P(2, 2);
+      structured_predict<N>(P, &x, Fb, Qb, T, method);
+      EXPECT_LT(relative_difference<N>(P, P_ref), 1e-13) << what;
+      EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0) << what;
+      EXPECT_LT((x - x_ref).norm(), 1e-14 * x_ref.norm()) << what;
+    }
+  }
+  // Van Loan: exp(F T) keeps the structure exactly (zeros stay zeros), so
+  // the structured congruence loses nothing.
+  const DiscreteModel<N> vl = discretize<N>(F, Qc, 1.0, Discretization::van_loan);
+  EXPECT_EQ(dense<N>(structured_transition<N>(vl.Phi)), vl.Phi);
+  SquareMatrix<N> P_ref = test_covariance<N>();
+  predict_covariance<N>(P_ref, vl.Phi, vl.Q);
+  SquareMatrix<N> P = test_covariance<N>();
+  structured_congruence<N>(P, structured_transition<N>(vl.Phi));
+  P += vl.Q;
+  EXPECT_LT(relative_difference<N>(P, P_ref), 1e-13);
+  // The sensor diagonal of the structured transition is Van Loan's (exact).
+  const StructuredTransition<N> Phi = structured_transition<N>(Fb, 1.0, Discretization::first_order);
+  for (int i = 0; i < N - 9; ++i) EXPECT_NEAR(Phi.ss(i), vl.Phi(9 + i, 9 + i), 1e-13) << name << " sensor state " << i;  // Van Loan rounding: ~1e-14
+}
+
+TEST(StructuredPropagation, MatchesDensePredict15) { check_structured_predict<15>(standard_layout(15), "N=15"); }
+TEST(StructuredPropagation, MatchesDensePredict21) { check_structured_predict<21>(standard_layout(21), "N=21"); }
+TEST(StructuredPropagation, MatchesDensePredict33) { check_structured_predict<33>(standard_layout(33), "N=33"); }
+TEST(StructuredPropagation, MatchesDensePredictGaussMarkov21) {
+  check_structured_predict<21>(state_layout(StateSet::biases, true), "N=21 biases+gauss_markov");
+}
+TEST(StructuredPropagation, MatchesDensePredictGaussMarkov39) {
+  check_structured_predict<39>(state_layout(StateSet::cross_couplings, true), "N=39 cross_couplings+gauss_markov");
+}
 
 // The reference mechanization, written with the public reference forms.
 NavState reference_mechanize(const NavState& old, const ImuIncrement& inc, double dt) {

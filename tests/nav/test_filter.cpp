@@ -144,7 +144,7 @@ TEST(SensorStates, AddSensorStatesLayout) {
 // estimate and the error state exactly as the filter's feedback does).
 
 template <int N>
-Vec<N> measurement_steps() {
+Vec<N> measurement_steps(const StateLayout& L) {
   Vec<N> h;
   // Attitude 1e-3 rad: third-order terms (1e-3)^2 / 6 ~ 2e-7 relative, while
   // position rounding (eps |r| = 1.4e-9 m) stays below 1e-6 of the response
@@ -155,20 +155,27 @@ Vec<N> measurement_steps() {
   h.template segment<3>(ix::ba).setConstant(1e-3);
   h.template segment<3>(ix::bg).setConstant(1e-5);
   for (int i = 15; i < N; ++i) h(i) = 1e-4;
+  if (L.gmg >= 0) {
+    h.template segment<3>(L.gma).setConstant(1e-3);
+    h.template segment<3>(L.gmg).setConstant(1e-5);
+  }
+  if (L.gg >= 0) h.template segment<9>(L.gg).setConstant(1e-6);
   return h;
 }
 
-std::vector<int> block_starts(int N) {
-  std::vector<int> b = {0, 3, 6, 9, 12, 15};
-  if (N >= 21) b.insert(b.end(), {18, 21});
-  if (N >= 33) b.insert(b.end(), {27, 33});
+std::vector<int> block_starts(const StateLayout& L) {
+  std::vector<int> b = {0, 3, 6, 9, 12};
+  for (const int at : {L.sa, L.sg, L.ma, L.mg, L.gg, L.gma, L.gmg})
+    if (at >= 0) b.push_back(at);
+  std::sort(b.begin(), b.end());
+  b.push_back(L.size);
   return b;
 }
 
 template <int M, int N>
 void expect_H_matches(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, N>& Hn,
-                      const std::string& what) {
-  const std::vector<int> cb = block_starts(N);
+                      const std::string& what, const StateLayout& L = standard_layout(N)) {
+  const std::vector<int> cb = block_starts(L);
   for (int r0 = 0; r0 < M; r0 += 3)
     for (size_t bj = 0; bj + 1 < cb.size(); ++bj) {
       const int c0 = cb[bj], nc = cb[bj + 1] - cb[bj];
@@ -211,16 +218,19 @@ std::vector<HCase> h_cases() {
   return cs;
 }
 
+// f_hat: the corrected specific force the G_g columns use (the truth's
+// g-dependent gyro error is G_g f; f = f^ here, so the difference is exact).
 template <int N>
-void check_measurement_jacobians() {
+void check_measurement_jacobians(const StateLayout& L = standard_layout(N)) {
   const Vector3d l_ba_b(1.2, -0.4, -0.9);
+  const Vector3d f_hat(0.4, -0.3, -9.7);
   const Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Identity();
   for (const HCase& c : h_cases()) {
     const Matrix3d A_g = sensor_correction_matrix(c.applied.M_g);
-    const Vector3d w_hat = A_g * (c.w_meas - c.applied.b_g);
+    const Vector3d w_hat = A_g * (c.w_meas - c.applied.gyro_bias() - c.applied.G_g * f_hat);
     auto truth_of = [&](const Vec<N>& dx, Vector3d* w_true) {
-      const ImuErrorEstimate ts = add_sensor_states<N>(c.applied, dx);
-      *w_true = sensor_correction_matrix(ts.M_g) * (c.w_meas - ts.b_g);
+      const ImuErrorEstimate ts = add_sensor_states<N>(c.applied, dx, L);
+      *w_true = sensor_correction_matrix(ts.M_g) * (c.w_meas - ts.gyro_bias() - ts.G_g * f_hat);
       return remove_nav_error(c.est, dx.template head<9>());
     };
     auto z_pos = [&](const Vec<N>& dx) -> Vector3d {
@@ -231,8 +241,8 @@ void check_measurement_jacobians() {
     auto z_pv = [&](const Vec<N>& dx) -> Vec6 {
       Vector3d w;
       const NavState t = truth_of(dx, &w);
-      return position_velocity_measurement<N>(c.est, w_hat, A_g, l_ba_b, antenna_position(t, l_ba_b),
-                                              antenna_velocity(t, w, l_ba_b), R6)
+      return position_velocity_measurement<N>(c.est, w_hat, f_hat, A_g, l_ba_b, antenna_position(t, l_ba_b),
+                                              antenna_velocity(t, w, l_ba_b), R6, L)
           .z;
     };
     const Vec<N> zero = Vec<N>::Zero();
@@ -240,12 +250,12 @@ void check_measurement_jacobians() {
     EXPECT_LT(z_pv(zero).norm(), 1e-8);
     const auto mp = position_measurement<N>(c.est, l_ba_b, Vector3d::Zero(), Matrix3d::Identity());
     const auto mpv =
-        position_velocity_measurement<N>(c.est, w_hat, A_g, l_ba_b, Vector3d::Zero(), Vector3d::Zero(), R6);
-    const Eigen::Matrix<double, 3, N> Hp = test::numerical_jacobian<3, N>(z_pos, zero, measurement_steps<N>());
-    const Eigen::Matrix<double, 6, N> Hpv = test::numerical_jacobian<6, N>(z_pv, zero, measurement_steps<N>());
+        position_velocity_measurement<N>(c.est, w_hat, f_hat, A_g, l_ba_b, Vector3d::Zero(), Vector3d::Zero(), R6, L);
+    const Eigen::Matrix<double, 3, N> Hp = test::numerical_jacobian<3, N>(z_pos, zero, measurement_steps<N>(L));
+    const Eigen::Matrix<double, 6, N> Hpv = test::numerical_jacobian<6, N>(z_pv, zero, measurement_steps<N>(L));
     const std::string what = "N=" + std::to_string(N) + " " + c.name;
-    expect_H_matches<3, N>(mp.H, Hp, what + " position");
-    expect_H_matches<6, N>(mpv.H, Hpv, what + " position+velocity");
+    expect_H_matches<3, N>(mp.H, Hp, what + " position", L);
+    expect_H_matches<6, N>(mpv.H, Hpv, what + " position+velocity", L);
     EXPECT_EQ(mpv.H.template topRows<3>(), mp.H);
     EXPECT_EQ(mpv.R, R6);
     if (c.name == "stationary") {
@@ -262,6 +272,9 @@ void check_measurement_jacobians() {
 TEST(LooselyCoupled, JacobiansMatchCentralDifferences15) { check_measurement_jacobians<15>(); }
 TEST(LooselyCoupled, JacobiansMatchCentralDifferences21) { check_measurement_jacobians<21>(); }
 TEST(LooselyCoupled, JacobiansMatchCentralDifferences33) { check_measurement_jacobians<33>(); }
+TEST(LooselyCoupled, JacobiansMatchCentralDifferencesGSensitivityGaussMarkov48) {
+  check_measurement_jacobians<48>(state_layout(StateSet::g_sensitivity, true));
+}
 
 // ---------------------------------------------------------------------------
 // Stationary IMU built here: body fixed to the Earth at 45 deg, heading 30 deg.
@@ -497,23 +510,40 @@ TEST(InsGnssFilter, ConstructorValidates) {
   Eigen::Matrix<double, 15, 15> P = fs.P0;
   P(0, 0) = -1.0;
   EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, P)), std::invalid_argument);
-  fs.config.imu.gyro_bias_model = BiasModel::gauss_markov;
   fs.config.imu.gyro_bias_tau = -5.0;
   EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, fs.P0)), std::invalid_argument);
+  fs.config.imu.gyro_bias_tau = 100.0;
+  // The layout decides N: Gauss-Markov states make 21, a consider list more.
+  fs.config.bias_model = BiasModel::gauss_markov;
+  EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, fs.P0)), std::invalid_argument);
+  fs.config.bias_model = BiasModel::random_walk;
+  fs.config.consider = kScaleFactorTerms;
+  EXPECT_THROW((InsGnssFilter<15>(fs.config, s.truth, fs.P0)), std::invalid_argument);
+  // A considered term cannot also be estimated.
+  fs.config.states = StateSet::scale_factors;
+  const Eigen::Matrix<double, 21, 21> P21 = 1e-4 * Eigen::Matrix<double, 21, 21>::Identity();
+  EXPECT_THROW((InsGnssFilter<21>(fs.config, s.truth, P21)), std::invalid_argument);
+  fs.config.consider = kNoTerms;
+  EXPECT_NO_THROW((InsGnssFilter<21>(fs.config, s.truth, P21)));
 }
 
-// Gauss-Markov bias: the applied estimate decays with the model, exp(-T / tau).
+// Gauss-Markov bias states: the applied Gauss-Markov part decays with the
+// model, exp(-T / tau); the turn-on part beside it does not.
 TEST(InsGnssFilter, GaussMarkovAppliedEstimateDecays) {
   const Stationary s = stationary(0.01);
   FilterSetup fs = bias_setup(Architecture::closed_loop);
-  fs.config.imu.accel_bias_model = BiasModel::gauss_markov;
+  fs.config.bias_model = BiasModel::gauss_markov;
   fs.config.imu.accel_bias_tau = 50.0;
   fs.config.imu.accel_bias_gm_sigma.setConstant(1e-2);
   ImuErrorEstimate e0;
   e0.b_a = Vector3d(1e-2, -2e-2, 3e-2);
-  InsGnssFilter<15> f(fs.config, s.truth, fs.P0, e0);
+  e0.b_a_gm = Vector3d(-3e-3, 2e-3, 1e-3);
+  Eigen::Matrix<double, 21, 21> P0 = Eigen::Matrix<double, 21, 21>::Identity() * 1e-6;
+  P0.topLeftCorner<15, 15>() = fs.P0;
+  InsGnssFilter<21> f(fs.config, s.truth, P0, e0);
   for (int k = 0; k < 1000; ++k) f.propagate(s.inc, s.dt);  // 10 s
-  EXPECT_LT((f.applied_sensor_estimate().b_a - e0.b_a * std::exp(-10.0 / 50.0)).norm(), 1e-15);
+  EXPECT_LT((f.applied_sensor_estimate().b_a_gm - e0.b_a_gm * std::exp(-10.0 / 50.0)).norm(), 1e-15);
+  EXPECT_EQ(f.applied_sensor_estimate().b_a, e0.b_a);
   EXPECT_EQ(f.applied_sensor_estimate().b_g, e0.b_g);
 }
 
@@ -526,7 +556,8 @@ long allocations_in_loop(Discretization d, Architecture a, int interval) {
   const Stationary s = stationary(0.01);
   FilterConfig cfg;
   cfg.architecture = a;
-  cfg.states = state_set_of<N>();
+  cfg.states = standard_layout(N).sa < 0 ? StateSet::biases
+                                         : (standard_layout(N).ma < 0 ? StateSet::scale_factors : StateSet::cross_couplings);
   cfg.discretization = d;
   cfg.covariance_interval = interval;
   cfg.lever_arm_b = Vector3d(0.5, 0.2, -1.0);

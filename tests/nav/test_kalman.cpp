@@ -157,5 +157,66 @@ TEST(Kalman, JosephKeepsCovariancePositiveDefiniteWithIllConditionedR) {
   EXPECT_TRUE(P.allFinite());
 }
 
+// Schmidt-Kalman consider update (Schmidt 1966; Brink 2017): the covariance
+// equals that of the full filter whose gain has the considered rows zeroed,
+// computed here densely with Eigen (K = P H^T S^-1 by an LU inverse, then the
+// Joseph form (I - K H) P (I - K H)^T + K R K^T), to 1e-9 relative; and the
+// closed forms P_ee+ = P_ee - K_e S K_e^T, P_cc+ = P_cc hold.
+TEST(Kalman, SchmidtConsiderUpdateEqualsFullFilterWithConsideredGainRowsZeroed) {
+  constexpr int N = 42, M = 6, E = 15;
+  Eigen::Matrix<double, N, N> A = Eigen::Matrix<double, N, N>::Zero();
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) A(i, j) = std::sin(1.3 * i + 0.7 * j * j + 0.1);
+  const Eigen::Matrix<double, N, 1> scale = Eigen::Matrix<double, N, 1>::LinSpaced(1e-3, 10.0);
+  Eigen::Matrix<double, N, N> P0 = scale.asDiagonal() * (A * A.transpose() + 0.5 * Eigen::Matrix<double, N, N>::Identity()) *
+                                   scale.asDiagonal();
+  P0 = P0.selfadjointView<Eigen::Upper>();
+  Eigen::Matrix<double, M, N> H;
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < N; ++j) H(i, j) = std::cos(0.9 * i * j + 0.3 * i + 0.2);
+  Eigen::Matrix<double, M, M> R = Eigen::Matrix<double, M, M>::Identity() * 0.2;
+  R(0, 1) = R(1, 0) = 0.05;
+  Eigen::Matrix<double, M, 1> z;
+  z << 0.3, -0.2, 0.5, 0.1, -0.4, 0.25;
+
+  // Reference, dense.
+  const Eigen::Matrix<double, M, M> S = H * P0 * H.transpose() + R;
+  Eigen::Matrix<double, N, M> K = P0 * H.transpose() * S.inverse();
+  K.bottomRows(N - E).setZero();
+  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
+  const Eigen::Matrix<double, N, N> P_ref = IKH * P0 * IKH.transpose() + K * R * K.transpose();
+  const Eigen::Matrix<double, N, 1> x_ref = K * z;
+
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
+  Eigen::Matrix<double, N, N> P = P0;
+  const auto u = joseph_update<N, M>(x, P, z, H, R, 0.0, E);
+  ASSERT_TRUE(u.accepted);
+  const double rel = ((P - P_ref).array().abs() / (P_ref.diagonal().cwiseSqrt() * P_ref.diagonal().cwiseSqrt().transpose()).array()).maxCoeff();
+  EXPECT_LT(rel, 1e-9);
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-9 * x_ref.cwiseAbs().maxCoeff());
+  EXPECT_EQ(x.tail<N - E>().cwiseAbs().maxCoeff(), 0.0);  // considered states are never updated
+  EXPECT_EQ(u.K.bottomRows<N - E>().cwiseAbs().maxCoeff(), 0.0);
+  // Closed forms of the Schmidt update.
+  const Eigen::Matrix<double, E, M> Ke = K.topRows<E>();
+  const Eigen::Matrix<double, E, E> Pee = P0.topLeftCorner<E, E>() - Ke * S * Ke.transpose();
+  EXPECT_LT((P.topLeftCorner<E, E>() - Pee).cwiseAbs().maxCoeff(), 1e-9 * Pee.cwiseAbs().maxCoeff());
+  const Eigen::Matrix<double, N - E, N - E> Pcc0 = P0.bottomRightCorner<N - E, N - E>();
+  EXPECT_LT((P.bottomRightCorner<N - E, N - E>() - Pcc0).cwiseAbs().maxCoeff(), 1e-12 * Pcc0.cwiseAbs().maxCoeff());
+  // Against the optimal full filter from the same prior: P+(K) = P+(K_opt) +
+  // (K - K_opt) S (K - K_opt)^T, and the estimated rows of K are the optimal
+  // ones, so the estimated block is the same after one update; the considered
+  // block keeps its prior while the full filter shrinks it (the difference
+  // reaches the navigation states through the next propagations).
+  Eigen::Matrix<double, N, 1> x_full = Eigen::Matrix<double, N, 1>::Zero();
+  Eigen::Matrix<double, N, N> P_full = P0;
+  ASSERT_TRUE((joseph_update<N, M>(x_full, P_full, z, H, R)).accepted);
+  const Eigen::Matrix<double, E, E> Pee_full = P_full.topLeftCorner<E, E>();
+  EXPECT_LT((P.topLeftCorner<E, E>() - Pee_full).cwiseAbs().maxCoeff(), 1e-9 * Pee_full.cwiseAbs().maxCoeff());
+  const Eigen::Matrix<double, N - E, N - E> D = P.bottomRightCorner<N - E, N - E>() - P_full.bottomRightCorner<N - E, N - E>();
+  EXPECT_GT(D.trace(), 0.0);
+  using Dsolver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N - E, N - E>>;
+  EXPECT_GE(Dsolver(D).eigenvalues().minCoeff(), -1e-9 * D.norm());
+}
+
 }  // namespace
 }  // namespace navmc::nav

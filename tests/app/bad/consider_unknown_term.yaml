@@ -1,4 +1,4 @@
-# expect: filter.bias_model
+# expect: filter.consider[0]
 name: bad
 duration: 120 s
 trials: 10
@@ -20,6 +20,7 @@ initial_errors:
   position: 2 m
 filter:
   architecture: closed_loop
-  states: biases
+  states: scale_factors
   bias_model: gauss_markov
+  consider: [misalignment]
 output: {rate: 1 Hz}

@@ -1,0 +1,27 @@
+# expect: filter.discretization
+name: bad
+duration: 120 s
+trials: 10
+seed: 1
+trajectory:
+  start: {latitude: 45 deg, longitude: 7 deg, height: 300 m, heading: 30 deg}
+imu:
+  rate: 100 Hz
+  preset: tactical
+gnss:
+  rate: 1 Hz
+  position_noise: 2 m
+  velocity_noise: 0.1 m/s
+  outages:
+    - {start: 30 s, duration: 20 s}
+initial_errors:
+  attitude: 0.1 deg
+  velocity: 0.1 m/s
+  position: 2 m
+filter:
+  architecture: closed_loop
+  states: scale_factors
+  bias_model: gauss_markov
+  consider: g_sensitivity
+  discretization: van_loan
+output: {rate: 1 Hz}
