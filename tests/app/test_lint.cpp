@@ -37,8 +37,8 @@ TEST(ModelLint, MatchedFilterHasNothingToReport) {
   EXPECT_TRUE(lines.empty()) << lines.front();
 }
 
-TEST(ModelLint, DefaultScenarioNamesTheUnmodelledTerms) {
-  const auto lines = app::model_mismatches(app::load_scenario(file("scenarios/default.yaml")));
+TEST(ModelLint, PlainFilterOnTheDefaultCarNamesTheUnmodelledTerms) {
+  const auto lines = app::model_mismatches(app::load_scenario(file("scenarios/default-15-random-walk.yaml")));
   // tactical.yaml: scale factors, cross-couplings, G_g, quantization, and the
   // Gauss-Markov instability under filter.bias_model: random_walk; no range
   // (0: unlimited), no GNSS correlated error, the filter's beliefs otherwise matched.
@@ -54,9 +54,22 @@ TEST(ModelLint, DefaultScenarioNamesTheUnmodelledTerms) {
   EXPECT_TRUE(has(lines, "imu.gyro.g_sensitivity", "up to 2.534 deg/h")) << lines.back();
 }
 
+// The shipped default estimates the biases and their Gauss-Markov
+// instability and considers every other eq. (4) term: only the quantization,
+// which no filter models, is left.
+TEST(ModelLint, ShippedDefaultLeavesOnlyTheQuantization) {
+  const auto lines = app::model_mismatches(app::load_scenario(file("scenarios/default.yaml")));
+  const std::vector<std::string> expected{"imu.accel.quantization", "imu.gyro.quantization"};
+  EXPECT_EQ(keys(lines), expected);
+  // Considering a term is enough to leave the list; a consider belief below the truth enters it.
+  const auto less = app::model_mismatches(app::load_scenario(
+      file("scenarios/default.yaml"), {"filter.model.imu.gyro.g_sensitivity.sigma=0.1 deg/h/g"}));
+  EXPECT_TRUE(has(less, "imu.gyro.g_sensitivity", "filter.model.imu.gyro.g_sensitivity: 0.1 deg/h/g against 1.9 deg/h/g"));
+}
+
 TEST(ModelLint, EstimatedTermsLeaveTheListAndBeliefsBelowTheTruthEnterIt) {
   const auto lines = app::model_mismatches(app::load_scenario(
-      file("scenarios/default.yaml"),
+      file("scenarios/default-15-random-walk.yaml"),
       {"filter.states=cross_couplings", "filter.model.imu.gyro.noise=0.001 deg/sqrt(h)",
        "filter.model.gnss.lever_arm=[0.4 m, 0 m, -1.2 m]", "filter.model.initial_errors.position=1 m"}));
   for (const auto& l : lines) {

@@ -168,6 +168,40 @@ void expect_same_bits(const H5Contents& x, const H5Contents& y) {
   }
 }
 
+// Schmidt consider states in a run: the considered cross-couplings are
+// recorded (and the scale factors, neither estimated nor considered, are
+// not); their estimate stays zero and their covariance is never updated nor
+// driven, so every epoch has the same error (minus the truth, constant) and
+// the same sigma (the prior's, 300 ppm) as the first, to the bit; the full
+// NEES has 15 + 12 dof.
+TEST(Engine, ConsideredTermsKeepTheirPriorAndAreRecorded) {
+  const fs::path file = fs::temp_directory_path() / ("navmc_consider_" + std::to_string(getpid()) + ".h5");
+  const std::string cc = "[[0, 300 ppm, 300 ppm], [300 ppm, 0, 300 ppm], [300 ppm, 300 ppm, 0]]";
+  const H5Contents h = run_matched_car(
+      file, 2, {"imu.accel.cross_coupling.sigma=" + cc, "imu.gyro.cross_coupling.sigma=" + cc, "filter.consider=[cross_couplings]"});
+  auto find = [&](const std::string& path) -> const analysis::h5::Array* {
+    for (const auto& [p, a] : h)
+      if (p == path) return &a;
+    return nullptr;
+  };
+  EXPECT_EQ(find("/errors/accel_scale_factor/rms"), nullptr);
+  for (const std::string q : {"accel_cross_coupling", "gyro_cross_coupling"}) {
+    const analysis::h5::Array* sigma = find("/errors/" + q + "/sigma");
+    const analysis::h5::Array* rms = find("/errors/" + q + "/rms");
+    ASSERT_NE(sigma, nullptr) << q;
+    ASSERT_NE(rms, nullptr) << q;
+    ASSERT_EQ(sigma->shape.at(1), 6u);
+    for (std::size_t k = 0; k < sigma->shape.at(0); ++k)
+      for (std::size_t j = 0; j < 6; ++j) {
+        EXPECT_NEAR((*sigma)(k, j), 300e-6, 1e-18) << q << " epoch " << k;
+        EXPECT_EQ((*rms)(k, j), (*rms)(0, j)) << q << " epoch " << k;
+      }
+  }
+  auto f = analysis::h5::File::open_read(file.string());
+  EXPECT_EQ(f.root().open_group("consistency").open_dataset("nees").attr_double("dof"), 27.0);
+  fs::remove(file);
+}
+
 TEST(Engine, ThreadCountDoesNotChangeABit) {
   const fs::path dir = fs::temp_directory_path() / ("navmc_threads_" + std::to_string(::getpid()));
   fs::create_directories(dir);
