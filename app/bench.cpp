@@ -156,20 +156,23 @@ std::vector<std::string> variant_overrides(const std::string& variant) {
     if (plus == std::string::npos) break;
     at = plus + 1;
   }
-  std::vector<std::string> set{"filter.states=" + parts[0]};
+  // Each variant says the whole state structure, whatever the scenario's filter has.
+  nav::StateSet states = nav::StateSet::biases;
+  for (const auto& w : words::kStates)
+    if (w.text == parts[0]) states = w.value;
+  std::string bias_model = "random_walk", consider = "[]";
   for (std::size_t i = 1; i < parts.size(); ++i) {
     if (parts[i] == "gauss_markov") {
-      set.push_back("filter.bias_model=gauss_markov");
+      bias_model = "gauss_markov";
     } else if (parts[i] == "consider") {
-      nav::StateSet states = nav::StateSet::biases;
-      for (const auto& w : words::kStates)
-        if (w.text == parts[0]) states = w.value;
-      set.push_back("filter.consider=" + words::consider_text(~nav::estimated_terms(states) & 7u));
+      consider = words::consider_text(~nav::estimated_terms(states) & 7u);
     } else {
       throw std::invalid_argument("bench --states " + variant + ": unknown variant '" + parts[i] +
                                   "' (gauss_markov or consider)");
     }
   }
+  std::vector<std::string> set{"filter.states=" + parts[0], "filter.bias_model=" + bias_model,
+                               "filter.consider=" + consider};
   return set;
 }
 
@@ -281,7 +284,7 @@ int cmd_bench(const BenchCommand& c) {
   const std::vector<int> intervals = c.intervals.empty() ? std::vector<int>{1, 10, 20} : c.intervals;
   const std::vector<std::string> states =
       c.states.empty() ? std::vector<std::string>{"biases", "scale_factors", "cross_couplings", "biases+gauss_markov",
-                                                  "biases+consider"}
+                                                  "biases+consider", "biases+gauss_markov+consider"}
                        : c.states;
   const std::vector<long> rss_trials = c.rss_trials.empty() ? std::vector<long>{1000, 10000} : c.rss_trials;
   if (c.trials_per_thread < 1 || c.repeats < 1 || c.max_threads < 1) {
@@ -335,16 +338,16 @@ int cmd_bench(const BenchCommand& c) {
   };
   row("truth_ns_per_epoch", "", 0, 1, 0, truth_ns, "ns");
 
-  std::printf("  %-16s %5s %4s  %14s  %16s  %9s  %14s  %12s\n", "states", "N", "k", "ns/epoch 1 thr",
+  std::printf("  %-28s %5s %4s  %14s  %16s  %9s  %14s  %12s\n", "states", "N", "k", "ns/epoch 1 thr",
               "ns/epoch/core 2 thr", "speed-up", "real-time x/core", "1 h trial [s]");
   std::vector<Timing> all;
   for (const std::string& st : states) {
     for (const int k : intervals) {
       std::vector<std::string> set = c.set;
-      for (const std::string& v : variant_overrides(st)) set.push_back(v);
-      set.push_back("filter.covariance_interval=" + std::to_string(k));
       Scenario s;
       try {
+        for (const std::string& v : variant_overrides(st)) set.push_back(v);
+        set.push_back("filter.covariance_interval=" + std::to_string(k));
         s = load_scenario(scenario, set);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "navmc: error: %s\n", e.what());
@@ -387,7 +390,7 @@ int cmd_bench(const BenchCommand& c) {
             static_cast<long>(last.trials), speedup, "x");
       row("realtime_factor_per_core", st, k, 1, static_cast<long>(one.trials), rtf, "x");
       row("one_hour_trial_core_seconds", st, k, 1, static_cast<long>(one.trials), hour, "s");
-      std::printf("  %-16s %5d %4d  %14.0f  %16s  %9s  %14.0f  %12.3f\n", st.c_str(), N, k, one.ns_per_core,
+      std::printf("  %-28s %5d %4d  %14.0f  %16s  %9s  %14.0f  %12.3f\n", st.c_str(), N, k, one.ns_per_core,
                   c.max_threads > 1 ? fmt("%.0f", last.ns_per_core).c_str() : "-",
                   c.max_threads > 1 ? fmt("%.2fx", speedup).c_str() : "-", rtf, hour);
       std::fflush(stdout);

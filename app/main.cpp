@@ -100,7 +100,7 @@ int navmc_main(int argc, char** argv) {
   auto* bench_cmd = app.add_subcommand("bench", "Measure ns per trial-epoch per core, thread scaling and peak memory");
   bench_cmd->add_option("scenario", bench.scenario, "Scenario YAML file (default: the installed default.yaml)");
   bench_cmd->add_option("-o,--output", bench.output, "CSV file (default results/bench.csv)");
-  bench_cmd->add_option("--states", bench.states, "filter.states values, each optionally +gauss_markov and/or +consider (default: biases scale_factors cross_couplings biases+gauss_markov biases+consider)");
+  bench_cmd->add_option("--states", bench.states, "filter.states values, each optionally +gauss_markov and/or +consider (default: biases scale_factors cross_couplings biases+gauss_markov biases+consider biases+gauss_markov+consider)");
   bench_cmd->add_option("--interval", bench.intervals, "filter.covariance_interval values (default: 1 10 20)");
   bench_cmd->add_option("--trials", bench.trials_per_thread, "Trials per thread in each timing run (default 8)");
   bench_cmd->add_option("--repeats", bench.repeats, "Timing runs per point, best reported (default 3)");

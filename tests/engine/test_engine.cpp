@@ -221,9 +221,13 @@ TEST(Engine, SimdPathDoesNotChangeABit) {
   if (nav::cpu::simd() != nav::cpu::Simd::avx2) GTEST_SKIP() << "this CPU (or NAVMC_SIMD) runs the baseline kernels only";
   const fs::path dir = fs::temp_directory_path() / ("navmc_simd_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  for (const std::string states : {"biases", "scale_factors", "cross_couplings"}) {
+  for (const std::string states : {"biases", "scale_factors", "cross_couplings", "biases+gauss_markov+consider"}) {
     for (const std::string loop : {"closed_loop", "open_loop"}) {
-      const std::vector<std::string> set = {"filter.states=" + states, "filter.architecture=" + loop};
+      std::vector<std::string> set = {"filter.states=" + states.substr(0, states.find('+')), "filter.architecture=" + loop};
+      if (states.find('+') != std::string::npos) {  // the shipped default's 48 states
+        set.push_back("filter.bias_model=gauss_markov");
+        set.push_back("filter.consider=[scale_factors, cross_couplings, g_sensitivity]");
+      }
       const H5Contents wide = run_matched_car(dir / "avx2.h5", 2, set);
       nav::cpu::limit_simd(nav::cpu::Simd::baseline);
       const H5Contents base = run_matched_car(dir / "baseline.h5", 2, set);
