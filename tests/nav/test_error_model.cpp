@@ -19,6 +19,7 @@
 #include "nav/ins/error_state.hpp"
 #include "nav/ins/mechanization.hpp"
 #include "support/numerical_jacobian.hpp"
+#include "support/state_blocks.hpp"
 
 namespace navmc::nav {
 namespace {
@@ -184,14 +185,6 @@ SquareMatrix<N> numerical_F(const Case& c, const ImuNoiseModel& imu, const State
   return (4.0 * D(0.5 * tau) - D(tau)) / 3.0;
 }
 
-std::vector<int> block_starts(const StateLayout& L) {
-  std::vector<int> b = {0, 3, 6, 9, 12};
-  for (const int at : {L.sa, L.sg, L.ma, L.mg, L.gg, L.gma, L.gmg})
-    if (at >= 0) b.push_back(at);
-  std::sort(b.begin(), b.end());
-  b.push_back(L.size);
-  return b;
-}
 
 // Per-block comparison. Non-zero analytic block: relative Frobenius error
 // < 1e-4. Zero analytic block: the numerical block scaled to perturbation
@@ -200,7 +193,7 @@ std::vector<int> block_starts(const StateLayout& L) {
 template <int N>
 void expect_F_matches(const SquareMatrix<N>& F, const SquareMatrix<N>& Fn, const Vec<N>& h, const std::string& what,
                       double* worst_rel, const StateLayout& L) {
-  const std::vector<int> b = block_starts(L);
+  const std::vector<int> b = test::block_starts(L);
   for (size_t bi = 0; bi + 1 < b.size(); ++bi)
     for (size_t bj = 0; bj + 1 < b.size(); ++bj) {
       const int r0 = b[bi], nr = b[bi + 1] - b[bi], c0 = b[bj], nc = b[bj + 1] - b[bj];

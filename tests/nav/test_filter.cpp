@@ -22,6 +22,7 @@
 #include "nav/ins/error_state.hpp"
 #include "nav/ins/mechanization.hpp"
 #include "support/numerical_jacobian.hpp"
+#include "support/state_blocks.hpp"
 
 // ---------------------------------------------------------------------------
 // Allocation counter: every malloc / calloc / realloc of the process passes
@@ -163,19 +164,11 @@ Vec<N> measurement_steps(const StateLayout& L) {
   return h;
 }
 
-std::vector<int> block_starts(const StateLayout& L) {
-  std::vector<int> b = {0, 3, 6, 9, 12};
-  for (const int at : {L.sa, L.sg, L.ma, L.mg, L.gg, L.gma, L.gmg})
-    if (at >= 0) b.push_back(at);
-  std::sort(b.begin(), b.end());
-  b.push_back(L.size);
-  return b;
-}
 
 template <int M, int N>
 void expect_H_matches(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, N>& Hn,
                       const std::string& what, const StateLayout& L = standard_layout(N)) {
-  const std::vector<int> cb = block_starts(L);
+  const std::vector<int> cb = test::block_starts(L);
   for (int r0 = 0; r0 < M; r0 += 3)
     for (size_t bj = 0; bj + 1 < cb.size(); ++bj) {
       const int c0 = cb[bj], nc = cb[bj + 1] - cb[bj];
