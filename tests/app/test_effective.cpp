@@ -71,7 +71,7 @@ TEST_P(EffectiveValues, ReloadGivesTheSameScenario) {
   const Scenario s1 = navmc::app::load_scenario(file);
   const std::string block = navmc::app::describe_effective(s1);
   // Every key appears, including those the file leaves to defaults.
-  for (const char* key : {"covariance_interval:", "bias_model:", "gravity_gradient:", "use_velocity:", "g_sensitivity:",
+  for (const char* key : {"covariance_interval:", "bias_model:", "consider:", "gravity_gradient:", "use_velocity:", "g_sensitivity:",
                           "quantization:", "correlated_position_error", "gate", "transition:", "per_trial:"})
     EXPECT_NE(block.find(key), std::string::npos) << key;
   const fs::path dir = fs::temp_directory_path() / ("navmc-effective-" + std::to_string(::getpid()));
@@ -100,13 +100,15 @@ TEST_P(EffectiveValues, ReloadGivesTheSameScenario) {
   EXPECT_EQ(s1.filter.options.states, s2.filter.options.states);
   EXPECT_EQ(s1.filter.options.discretization, s2.filter.options.discretization);
   EXPECT_EQ(s1.filter.options.covariance_interval, s2.filter.options.covariance_interval);
+  EXPECT_EQ(s1.filter.options.bias_model, s2.filter.options.bias_model);
+  EXPECT_EQ(s1.filter.options.consider, s2.filter.options.consider);
   EXPECT_EQ(s1.filter.use_velocity, s2.filter.use_velocity);
   EXPECT_DOUBLE_EQ(s1.output.rate_hz, s2.output.rate_hz);
   EXPECT_EQ(s1.output.per_trial, s2.output.per_trial);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EffectiveValues,
-                         ::testing::Values("default.yaml", "free-inertial.yaml", "urban-canyon.yaml", "aircraft.yaml",
+                         ::testing::Values("default.yaml", "default-15-random-walk.yaml", "free-inertial.yaml", "urban-canyon.yaml", "aircraft.yaml",
                                            "uav-consumer.yaml"),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.find('.'));
