@@ -8,6 +8,9 @@ add_library(navmc_engine
   trial.cpp
   ensemble.cpp
 )
+# The trial of each state size, one unit each (cmake/StateSizes.cmake).
+navmc_state_size_units(navmc_engine trial "engine/trial_impl.hpp"
+  "template void navmc::engine::detail::run_trial_n<@N@>(const navmc::engine::TrialContext&, std::int64_t, navmc::analysis::TrialRecord&, const std::atomic<bool>*);")
 add_library(navmc::engine ALIAS navmc_engine)
 target_include_directories(navmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(navmc_engine PUBLIC navmc::nav navmc::sim navmc::analysis OpenMP::OpenMP_CXX

@@ -7,8 +7,10 @@ add_library(navmc_nav
   ins/error_state.cpp
   ins/error_model.cpp
   gnss/loosely_coupled.cpp
-  filter/ins_gnss_filter.cpp
 )
+# InsGnssFilter<N>, one unit per state size (cmake/StateSizes.cmake).
+navmc_state_size_units(navmc_nav ins_gnss_filter "nav/filter/ins_gnss_filter_impl.hpp"
+  "template class navmc::nav::InsGnssFilter<@N@>;")
 add_library(navmc::nav ALIAS navmc_nav)
 target_include_directories(navmc_nav PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -7,5 +7,6 @@
 include: default.yaml
 name: default-15-random-walk
 filter:
+  states: biases
   bias_model: random_walk
   consider: []

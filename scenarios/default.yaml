@@ -1,13 +1,13 @@
 # The README's main job: a car on a repeated loop with a tactical-grade IMU,
 # 1 Hz GNSS position/velocity and one 60 s outage. 200 trials in well under a
 # minute on 2 cores. Its filter is one a navigation engineer would choose for
-# a tactical IMU on a car, and it passes its own gate (--check): the turn-on
-# biases plus a Gauss-Markov state per axis for the bias instability
-# (15 + 6 estimated states), and the scale factors, cross-couplings and
-# g-sensitivity it cannot observe well carried as Schmidt consider states
-# (27 more, never updated). scenarios/default-15-random-walk.yaml is the plain
-# 15-state filter on the same car, which fails the gate (README "The filter's
-# models").
+# a tactical IMU on a car, and it passes its own gate (--check): it estimates
+# the biases, a Gauss-Markov state per axis for the bias instability, the scale
+# factors and the cross-couplings (15 + 6 + 6 + 12 = 39 states), and carries
+# the g-sensitivity as 9 Schmidt consider states (never updated).
+# scenarios/default-15-random-walk.yaml is the plain 15-state filter on the
+# same car, which fails the gate (README "How the filter's models follow from
+# the scenario" measures each choice).
 name: default
 duration: 10 min
 trials: 200
@@ -47,9 +47,9 @@ initial_errors:
 
 filter:
   architecture: closed_loop
-  states: biases
-  bias_model: gauss_markov                                   # + 6 Gauss-Markov bias states
-  consider: [scale_factors, cross_couplings, g_sensitivity]  # + 27 consider states
+  states: cross_couplings        # biases, scale factors, cross-couplings (33)
+  bias_model: gauss_markov       # + 6 Gauss-Markov bias states
+  consider: [g_sensitivity]      # + 9 consider states
   discretization: trapezoidal
 
 output: {rate: 1 Hz, per_trial: false}

@@ -16,6 +16,10 @@
 // residual gyro bias means the true rate is below w^, so the true lever-arm
 // velocity C (w x l) is smaller by C (x_bg x l) = -C [l x] x_bg, and
 // z = truth - predicted gains -C (x_bg x l) = +C [l x] x_bg.
+// With an estimated G_g the corrected rate also depends on the accelerometer
+// states (w^ uses f^, see error_model.hpp); that term of H_v,
+// -C^ [l x] A_g G^_g A_a F_xa, is left out: |l| |G^_g| |df| is below 1e-8 m/s
+// for a 1 m lever arm, a tactical G_g and a 1 mg accelerometer error.
 // R is passed in, resolved in ECEF.
 #pragma once
 

@@ -1,3 +1,9 @@
+// Definitions of InsGnssFilter<N>, included only by the per-size
+// instantiation units that nav/CMakeLists.txt generates (one size each, so
+// that the ten state sizes compile in parallel); the interface is
+// nav/filter/ins_gnss_filter.hpp, whose extern templates name the sizes.
+#pragma once
+
 #include "nav/filter/ins_gnss_filter.hpp"
 
 #include <Eigen/Cholesky>
@@ -8,9 +14,9 @@
 
 namespace navmc::nav {
 
-namespace {
+namespace detail {
 
-bool finite_state(const NavState& s) {
+inline bool finite_state(const NavState& s) {
   return s.r_eb_e.allFinite() && s.v_eb_e.allFinite() && s.C_b_e.allFinite();
 }
 
@@ -20,7 +26,7 @@ bool symmetric(const Mat& P, double rel_tol) {
   return (P - P.transpose()).cwiseAbs().maxCoeff() <= rel_tol * scale;
 }
 
-}  // namespace
+}  // namespace detail
 
 template <int N>
 InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
@@ -38,8 +44,8 @@ InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& init
   if (!(config.gate_threshold >= 0.0)) throw std::invalid_argument("FilterConfig.gate_threshold must be >= 0");
   if (!config.lever_arm_b.allFinite()) throw std::invalid_argument("FilterConfig.lever_arm_b must be finite");
   validate(config.imu);
-  if (!finite_state(initial_ins)) throw std::invalid_argument("InsGnssFilter: initial INS state is not finite");
-  if (!P0.allFinite() || !symmetric(P0, 1e-12))
+  if (!detail::finite_state(initial_ins)) throw std::invalid_argument("InsGnssFilter: initial INS state is not finite");
+  if (!P0.allFinite() || !detail::symmetric(P0, 1e-12))
     throw std::invalid_argument("InsGnssFilter: P0 must be finite and symmetric");
   if (Eigen::LLT<Covariance>(P0).info() != Eigen::Success)
     throw std::invalid_argument("InsGnssFilter: P0 must be positive definite");
@@ -152,13 +158,9 @@ NavState InsGnssFilter<N>::solution() const {
 
 template <int N>
 bool InsGnssFilter<N>::healthy() const {
-  if (!P_.allFinite() || !x_.allFinite() || !finite_state(ins_)) return false;
-  if (!symmetric(P_, 1e-9)) return false;
+  if (!P_.allFinite() || !x_.allFinite() || !detail::finite_state(ins_)) return false;
+  if (!detail::symmetric(P_, 1e-9)) return false;
   return Eigen::LLT<Covariance>(P_).info() == Eigen::Success;
 }
-
-#define NAVMC_FILTER_INSTANTIATE(N) template class InsGnssFilter<N>;
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_FILTER_INSTANTIATE)
-#undef NAVMC_FILTER_INSTANTIATE
 
 }  // namespace navmc::nav

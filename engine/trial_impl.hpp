@@ -1,0 +1,317 @@
+// One trial of an N-state filter (Trial<N>), included only by the per-size
+// instantiation units that engine/CMakeLists.txt generates (one
+// run_trial_n<N> each, so that the ten state sizes compile in parallel) and
+// by nothing else: engine/trial.hpp is the interface.
+#pragma once
+
+#include "engine/trial.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "engine/error_groups.hpp"
+#include "nav/core/earth.hpp"
+#include "nav/filter/ins_gnss_filter.hpp"
+#include "nav/filter/kalman.hpp"
+#include "nav/ins/error_state.hpp"
+#include "sim/gnss/gnss_model.hpp"
+#include "sim/imu/imu_model.hpp"
+#include "sim/random/rng.hpp"
+
+namespace navmc::engine::detail {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+// Numerical health of a trial's filter (issue 8): state and covariance finite,
+// P symmetric, and P positive semi-definite within rounding (its smallest
+// eigenvalue above -1e-9 of its largest). Strict positive-definiteness (LLT)
+// would flag a noise-free free-inertial run, whose P is exactly PSD but has a
+// condition number beyond 1e16 once the vertical channel has grown.
+// L (optional): receives the Cholesky factor of P when the fast path proves
+// P positive definite (*have_L = true), for the NEES of the same epoch.
+template <int N>
+bool filter_healthy(const nav::InsGnssFilter<N>& f, Eigen::Matrix<double, N, N>* L = nullptr,
+                    bool* have_L = nullptr) {
+  if (have_L) *have_L = false;
+  const auto& P = f.P();
+  if (!P.allFinite() || !f.x().allFinite() || !f.ins().r_eb_e.allFinite() || !f.ins().v_eb_e.allFinite() ||
+      !f.ins().C_b_e.allFinite())
+    return false;
+  const double scale = P.cwiseAbs().maxCoeff();
+  if (!((P - P.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
+  // Fast path (nearly every call): a successful Cholesky factorization proves
+  // P positive definite up to its backward error, ~N eps |P| = 1e-14 |P|, far
+  // inside the -1e-9 tolerance below; only a failed one needs the eigenvalues.
+  Eigen::Matrix<double, N, N> L_local;
+  if (nav::cholesky<N>(P, L ? *L : L_local)) {
+    if (have_L) *have_L = true;
+    return true;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(P, Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success) return false;
+  return es.eigenvalues()(0) >= -1e-9 * std::abs(es.eigenvalues()(N - 1));
+}
+
+// A statistics epoch the ensemble can absorb: every error and its square (the
+// accumulator's mean square) finite, every variance finite, no infinite NEES
+// (a NaN NEES, from a P that LLT cannot factor, is skipped by the accumulator).
+// A trial whose errors grow beyond 1e154 has diverged even while P looks healthy.
+inline bool epoch_finite(const analysis::TrialRecord& rec, int k) {
+  for (std::size_t g = 0; g < rec.error.size(); ++g)
+    if (!rec.error[g].row(k).cwiseAbs2().allFinite() || !rec.variance[g].row(k).allFinite()) return false;
+  for (const auto& n : rec.nees)
+    if (std::isinf(n(k))) return false;
+  return true;
+}
+
+// The trial's initial INS state: truth plus value + sigma n per NED axis, n from `rng`.
+inline nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& truth0, const Matrix3d& C_e_n0,
+                               sim::Rng& rng) {
+  auto draw = [&](const Vector3d& value, const Vector3d& sigma) {
+    return Vector3d(value + sigma.cwiseProduct(Vector3d(rng.normal(), rng.normal(), rng.normal())));
+  };
+  nav::NavError dx0;
+  dx0.segment<3>(nav::ix::att) = C_e_n0.transpose() * draw(ie.attitude_value, ie.attitude_sigma);
+  dx0.segment<3>(nav::ix::vel) = C_e_n0.transpose() * draw(ie.velocity_value, ie.velocity_sigma);
+  dx0.segment<3>(nav::ix::pos) = C_e_n0.transpose() * draw(ie.position_value, ie.position_sigma);
+  // remove_nav_error(x, -dx) = the state with error +dx relative to x.
+  return nav::remove_nav_error(truth0, -dx0);
+}
+
+// One trial of an N-state filter, in the order of its steps.
+template <int N>
+class Trial {
+ public:
+  using Filter = nav::InsGnssFilter<N>;
+  using StateVector = Eigen::Matrix<double, N, 1>;
+  using Covariance = Eigen::Matrix<double, N, N>;
+
+  Trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec)
+      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), rec_(rec),
+        // Random streams of this trial: fixed by (seed, trial, stream) only.
+        rng_init_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::initial_errors),
+        rng_imu_const_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_turn_on),
+        rng_imu_run_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_in_run),
+        rng_gnss_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_noise),
+        imu_(s_.imu, sim::draw_imu_errors(s_.imu, rng_imu_const_), 1.0 / s_.imu.rate_hz, rng_imu_run_),
+        gnss_(s_.gnss, rng_gnss_),
+        filter_(make_filter()) {
+    rec_.reset();
+    rec_.trial = static_cast<int>(trial);
+    int slot = 0;  // the run's groups, in table order (make_layout)
+    for (const ErrorGroupInfo& g : kErrorGroups)
+      slot_[static_cast<std::size_t>(g.group)] = recorded(g.group, filter_.layout()) ? slot++ : -1;
+  }
+
+  void run(const std::atomic<bool>* stop);
+
+ private:
+  Filter make_filter() {
+    const nav::NavState truth0 = truth_.state(0);
+    const nav::Geodetic g0 = nav::ecef_to_geodetic(truth0.r_eb_e);
+    const Matrix3d C_e_n0 = nav::C_e_n(g0.latitude, g0.longitude);
+    return Filter(beliefs_.config, draw_initial_ins(s_.initial_errors, truth0, C_e_n0, rng_init_),
+                  initial_covariance<N>(beliefs_.prior, C_e_n0, nav::state_layout(beliefs_.config)),
+                  nav::ImuErrorEstimate{});
+  }
+  // A GNSS fix at step k, fused with the noise the filter believes (resolved
+  // in ECEF at the filter's own position). Returns the NIS.
+  double gnss_update(std::int64_t k, double t);
+  // The statistics of step k into epoch `epoch` of the record; false when the
+  // filter or the epoch's numbers are not healthy (diverged).
+  bool record_epoch(std::int64_t k, int epoch);
+  // One error group at an epoch: a navigation error resolved in NED with C_n_e...
+  void put_ned(ErrorGroup g, int epoch, const Matrix3d& C_n_e, const Vector3d& err_e, int block);
+  // ... or a sensor error in body axes, with the variance of its diagonal
+  // block (of the sum of two blocks when block2 >= 0: bias + Gauss-Markov bias)...
+  void put_body(ErrorGroup g, int epoch, const Vector3d& err, int block, int block2 = -1);
+  // ... or the n elements of a matrix term, states from `block` on.
+  void put_elements(ErrorGroup g, int epoch, const StateVector& eps, int block, int n);
+
+  const Scenario& s_;
+  const sim::Truth& truth_;
+  const FilterBeliefs& beliefs_;
+  analysis::TrialRecord& rec_;
+  sim::Rng rng_init_, rng_imu_const_, rng_imu_run_, rng_gnss_;
+  sim::ImuSensor imu_;
+  sim::GnssReceiver gnss_;
+  Filter filter_;
+  std::array<int, kErrorGroupCount> slot_{};  // index of each group in rec_ (-1: not recorded)
+};
+
+template <int N>
+void Trial<N>::run(const std::atomic<bool>* stop) {
+  const double dt = 1.0 / s_.imu.rate_hz;
+  const std::int64_t steps = s_.imu_steps();
+  const std::int64_t out_every = s_.steps_per_output();
+  const std::int64_t gnss_every = s_.gnss.enabled ? s_.steps_per_gnss() : 0;
+  const int epochs = static_cast<int>(rec_.error.front().rows());
+  int epoch = 0;
+  // The next GNSS and statistics steps (counters: no integer division per IMU step).
+  std::int64_t next_gnss = gnss_every, next_out = 0;
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    // Stop promptly on SIGINT even when statistics epochs are far apart
+    // (every 256 IMU steps: well under a millisecond of work).
+    if (stop && k % 256 == 0 && stop->load(std::memory_order_relaxed)) {
+      rec_.mark_diverged(kTrialAborted);
+      return;
+    }
+    const double t = static_cast<double>(k) * dt;
+    const bool output_epoch = k == next_out;  // k % out_every == 0
+    if (output_epoch) next_out += out_every;
+    const bool statistics_epoch = output_epoch && epoch < epochs;
+    // 1. GNSS update at this step.
+    const bool gnss_epoch = gnss_every > 0 && k == next_gnss;  // k % gnss_every == 0, k > 0
+    if (gnss_epoch) next_gnss += gnss_every;
+    if (gnss_epoch && !s_.gnss.in_outage(t)) {
+      const double nis = gnss_update(k, t);
+      if (rec_.nis_count < rec_.nis.size()) rec_.add_nis(t, nis);
+      // (a statistics epoch at this step checks the same P below, and shares its factor with the NEES)
+      if (!std::isfinite(nis) || (!statistics_epoch && !filter_healthy(filter_))) {
+        rec_.mark_diverged(epoch);
+        break;
+      }
+    }
+    // 2. Statistics epoch.
+    if (statistics_epoch) {
+      if (stop && stop->load(std::memory_order_relaxed)) {
+        rec_.mark_diverged(kTrialAborted);
+        return;
+      }
+      if (!record_epoch(k, epoch)) {
+        rec_.mark_diverged(epoch);
+        break;
+      }
+      ++epoch;
+    }
+    if (k == steps) break;
+    // 3. Propagate over [t_k, t_k+1] with the corrupted increments.
+    filter_.propagate(imu_.measure(truth_.increment(k)), dt);
+  }
+  rec_.rejected_updates = filter_.rejected_updates();
+  rec_.saturated_samples = imu_.saturated_samples();
+}
+
+template <int N>
+double Trial<N>::gnss_update(std::int64_t k, double t) {
+  const sim::GnssFix fix = gnss_.measure(t, truth_.state(k), truth_.w_ib_b[static_cast<std::size_t>(k)]);
+  const nav::Geodetic ge = nav::ecef_to_geodetic(filter_.solution().r_eb_e);
+  const Matrix3d C_e_n = nav::C_e_n(ge.latitude, ge.longitude);
+  if (beliefs_.fuse_velocity) {
+    Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Zero();
+    R.block<3, 3>(0, 0) = ned_to_ecef_covariance(C_e_n, beliefs_.gnss_position_var_ned);
+    R.block<3, 3>(3, 3) = ned_to_ecef_covariance(C_e_n, beliefs_.gnss_velocity_var_ned);
+    return filter_.update_position_velocity(fix.r_ea_e, fix.v_ea_e, R).nis;
+  }
+  return filter_.update_position(fix.r_ea_e, ned_to_ecef_covariance(C_e_n, beliefs_.gnss_position_var_ned)).nis;
+}
+
+template <int N>
+void Trial<N>::put_ned(ErrorGroup g, int epoch, const Matrix3d& C_n_e, const Vector3d& err_e, int block) {
+  const int i = slot_[static_cast<std::size_t>(g)];
+  rec_.error[i].row(epoch) = (C_n_e * err_e).transpose();
+  rec_.variance[i].row(epoch) =
+      (C_n_e * filter_.P().template block<3, 3>(block, block) * C_n_e.transpose()).diagonal().transpose();
+}
+
+template <int N>
+void Trial<N>::put_body(ErrorGroup g, int epoch, const Vector3d& err, int block, int block2) {
+  const int i = slot_[static_cast<std::size_t>(g)];
+  const Covariance& P = filter_.P();
+  rec_.error[i].row(epoch) = err.transpose();
+  Vector3d var = P.template block<3, 3>(block, block).diagonal();
+  if (block2 >= 0)  // var(x1 + x2) = P11 + P22 + 2 P12
+    var += P.template block<3, 3>(block2, block2).diagonal() + 2.0 * P.template block<3, 3>(block, block2).diagonal();
+  rec_.variance[i].row(epoch) = var.transpose();
+}
+
+template <int N>
+void Trial<N>::put_elements(ErrorGroup g, int epoch, const StateVector& eps, int block, int n) {
+  const int i = slot_[static_cast<std::size_t>(g)];
+  for (int j = 0; j < n; ++j) {
+    rec_.error[i](epoch, j) = eps(block + j);
+    rec_.variance[i](epoch, j) = filter_.P()(block + j, block + j);
+  }
+}
+
+template <int N>
+bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
+  filter_.flush_covariance();
+  Covariance L_P;  // P = L_P L_P^T, shared by the health check and the NEES
+  bool have_L = false;
+  if (!filter_healthy(filter_, &L_P, &have_L)) return false;
+  const nav::NavState T = truth_.state(k);
+  const nav::Geodetic gt = nav::ecef_to_geodetic(T.r_eb_e);
+  const Matrix3d C_n_e = nav::C_e_n(gt.latitude, gt.longitude);  // ECEF -> NED at the true position
+  const nav::NavError e = nav::nav_error(filter_.solution(), T);
+  const Covariance& P = filter_.P();
+  put_ned(ErrorGroup::position_ned, epoch, C_n_e, e.segment<3>(nav::ix::pos), nav::ix::pos);
+  put_ned(ErrorGroup::velocity_ned, epoch, C_n_e, e.segment<3>(nav::ix::vel), nav::ix::vel);
+  put_ned(ErrorGroup::attitude_ned, epoch, C_n_e, e.segment<3>(nav::ix::att), nav::ix::att);
+
+  // Sensor-error estimation errors: total estimate minus the true value
+  // (considered states: their estimate is the applied one, zero).
+  const nav::StateLayout& L = filter_.layout();
+  const nav::ImuErrorEstimate est = filter_.sensor_estimate();
+  const sim::ImuErrors& te = imu_.errors();
+  StateVector eps = StateVector::Zero();  // x^ - x_true, filter state convention
+  eps.template segment<9>(0) = -e;
+  if (L.gma >= 0) {  // the bias state carries all but the Gauss-Markov part
+    eps.template segment<3>(nav::ix::ba) = est.b_a - (imu_.accel_bias() - imu_.accel_gm_bias());
+    eps.template segment<3>(nav::ix::bg) = est.b_g - (imu_.gyro_bias() - imu_.gyro_gm_bias());
+    eps.template segment<3>(L.gma) = est.b_a_gm - imu_.accel_gm_bias();
+    eps.template segment<3>(L.gmg) = est.b_g_gm - imu_.gyro_gm_bias();
+  } else {
+    eps.template segment<3>(nav::ix::ba) = est.b_a - imu_.accel_bias();
+    eps.template segment<3>(nav::ix::bg) = est.b_g - imu_.gyro_bias();
+  }
+  // The bias groups are the total bias: bias state + Gauss-Markov state.
+  put_body(ErrorGroup::accel_bias, epoch, est.accel_bias() - imu_.accel_bias(), nav::ix::ba, L.gma);
+  put_body(ErrorGroup::gyro_bias, epoch, est.gyro_bias() - imu_.gyro_bias(), nav::ix::bg, L.gmg);
+  if (L.sa >= 0) {
+    eps.template segment<3>(L.sa) = est.M_a.diagonal() - te.M_a.diagonal();
+    eps.template segment<3>(L.sg) = est.M_g.diagonal() - te.M_g.diagonal();
+    put_body(ErrorGroup::accel_scale_factor, epoch, eps.template segment<3>(L.sa), L.sa);
+    put_body(ErrorGroup::gyro_scale_factor, epoch, eps.template segment<3>(L.sg), L.sg);
+  }
+  if (L.ma >= 0) {
+    for (int j = 0; j < 6; ++j) {
+      const int r = nav::offdiag_row[j], c = nav::offdiag_col[j];
+      eps(L.ma + j) = est.M_a(r, c) - te.M_a(r, c);
+      eps(L.mg + j) = est.M_g(r, c) - te.M_g(r, c);
+    }
+    put_elements(ErrorGroup::accel_cross_coupling, epoch, eps, L.ma, 6);
+    put_elements(ErrorGroup::gyro_cross_coupling, epoch, eps, L.mg, 6);
+  }
+  if (L.gg >= 0) {
+    for (int j = 0; j < 9; ++j) eps(L.gg + j) = est.G_g(j / 3, j % 3) - te.G_g(j / 3, j % 3);
+    put_elements(ErrorGroup::gyro_g_sensitivity, epoch, eps, L.gg, 9);
+  }
+  // NEES (frame-invariant; computed in ECEF): position, velocity, attitude, full.
+  auto nees3 = [&](int block) {
+    const Vector3d v = eps.template segment<3>(block);
+    return v.dot(P.template block<3, 3>(block, block).llt().solve(v));
+  };
+  rec_.nees[static_cast<int>(NeesBlock::position)](epoch) = nees3(nav::ix::pos);
+  rec_.nees[static_cast<int>(NeesBlock::velocity)](epoch) = nees3(nav::ix::vel);
+  rec_.nees[static_cast<int>(NeesBlock::attitude)](epoch) = nees3(nav::ix::att);
+  // eps^T P^-1 eps = |L^-1 eps|^2
+  rec_.nees[static_cast<int>(NeesBlock::full)](epoch) =
+      have_L ? L_P.template triangularView<Eigen::Lower>().solve(eps).squaredNorm() : eps.dot(P.llt().solve(eps));
+  return epoch_finite(rec_, epoch);
+}
+
+/// One trial of the N-state filter (explicitly instantiated per size).
+template <int N>
+void run_trial_n(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
+                 const std::atomic<bool>* stop) {
+  Trial<N>(ctx, trial, rec).run(stop);
+}
+
+}  // namespace navmc::engine::detail
