@@ -1,7 +1,8 @@
 # Trade study: which IMU grade keeps a car's position within 10 m through a
 # 60 s GNSS outage? The same car and GNSS as scenarios/default.yaml, with the
-# plain 15-state filter of scenarios/default-15-random-walk.yaml (shortened to 6 min, one outage from 240 s to 300 s), with the IMU preset
-# swept from consumer to navigation grade. Every point uses the same seed
+# plain 15-state filter of scenarios/default-15-random-walk.yaml (shortened to
+# 6 min, one outage from 240 s to 300 s), with the IMU preset swept from
+# consumer to navigation grade. Every point uses the same seed
 # (common random numbers), so the differences are the IMU's, not the noise's.
 #
 #   navmc sweep scenarios/trade-imu-grade.yaml
