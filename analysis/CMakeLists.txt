@@ -15,7 +15,7 @@ add_library(navmc::analysis ALIAS navmc_analysis)
 target_include_directories(navmc_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/navmc>)
-target_link_libraries(navmc_analysis PUBLIC navmc::nav PRIVATE $<BUILD_INTERFACE:navmc_options>)
+target_link_libraries(navmc_analysis PUBLIC navmc::nav_models PRIVATE $<BUILD_INTERFACE:navmc_options>)
 
 # Install: the statistics library (metrics/, allan/; Eigen and navmc::nav only)
 # and its headers, exported as navmc::analysis. navmc_analysis_io (HDF5) stays internal.

@@ -19,6 +19,7 @@ add_library(navmc_cli
   lint.cpp
   check_report.cpp
   run.cpp
+  budget.cpp
   commands.cpp
   sweep.cpp
   sweep_definition.cpp

@@ -35,18 +35,6 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
 
-// Output target: refuse to overwrite without --force; the directory must be
-// creatable. Errors here are bad input (exit 2), found before any work.
-fs::path prepare_output(const std::string& requested, const std::string& fallback, bool force) {
-  fs::path out = requested.empty() ? fs::path(fallback) : fs::path(requested);
-  if (fs::exists(out) && !force)
-    throw ConfigError(out.string() + ": output file exists (use --force to overwrite)");
-  if (fs::exists(out) && fs::is_directory(out)) throw ConfigError(out.string() + ": output path is a directory");
-  std::error_code ec;
-  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-  if (ec) throw ConfigError(out.string() + ": cannot create output directory: " + ec.message());
-  return out;
-}
 
 void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
   const analysis::RunSummary& m = r.summary;
@@ -83,6 +71,19 @@ void print_mismatches(const Scenario& s) {
 }
 
 }  // namespace
+
+// Output target: refuse to overwrite without --force; the directory must be
+// creatable. Errors here are bad input (exit 2), found before any work.
+fs::path prepare_output(const std::string& requested, const std::string& fallback, bool force) {
+  fs::path out = requested.empty() ? fs::path(fallback) : fs::path(requested);
+  if (fs::exists(out) && !force)
+    throw ConfigError(out.string() + ": output file exists (use --force to overwrite)");
+  if (fs::exists(out) && fs::is_directory(out)) throw ConfigError(out.string() + ": output path is a directory");
+  std::error_code ec;
+  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+  if (ec) throw ConfigError(out.string() + ": cannot create output directory: " + ec.message());
+  return out;
+}
 
 void error_line(std::string msg) {
 #ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0's signal handler may have printed this line already

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,19 @@ struct AllanCommand {
   bool quiet = false;
 };
 
+struct BudgetCommand {
+  std::string scenario;
+  std::string output;  // "" : results/<name>-budget.h5 (and .csv beside it)
+  std::vector<std::string> set;
+  bool force = false;
+  bool quiet = false;
+};
+
+/// The output path of a command: `requested`, or `fallback` when empty. Throws
+/// ConfigError (bad input, before any work) if it exists and !force, is a
+/// directory, or its directory cannot be created.
+std::filesystem::path prepare_output(const std::string& requested, const std::string& fallback, bool force);
+
 /// The flag that SIGINT / SIGTERM set (installed by the CLI).
 std::atomic<bool>& stop_flag();
 void install_signal_handlers();
@@ -45,6 +59,7 @@ void install_signal_handlers();
 int cmd_run(const RunCommand& c);
 int cmd_check(const std::string& scenario, const std::vector<std::string>& set);
 int cmd_allan(const AllanCommand& c);
+int cmd_budget(const BudgetCommand& c);
 int cmd_plot(const std::string& result, const std::string& out_dir);
 
 /// The Python interpreter that has h5py and matplotlib ("" if none; `missing`

@@ -90,6 +90,17 @@ int navmc_main(int argc, char** argv) {
       "  navmc sweep scenarios/default.yaml --vary imu.preset=consumer,industrial,tactical,navigation\n"
       "  navmc sweep scenarios/trade-gyro-bias.yaml --target max_outage_horizontal_error=10m");
 
+  BudgetCommand budget;
+  auto* budget_cmd = app.add_subcommand(
+      "budget", "Covariance analysis: the filter's true accuracy and each error source's share, in one deterministic run");
+  budget_cmd->add_option("scenario", budget.scenario, "Scenario YAML file")->required();
+  budget_cmd->add_option("-o,--output", budget.output, "Output HDF5 file (default results/<name>-budget.h5; the CSV table beside it)");
+  budget_cmd->add_option("--set", budget.set, "Override a scenario key: key.path=value")->allow_extra_args(false);
+  budget_cmd->add_flag("--force", budget.force, "Overwrite existing output files");
+  budget_cmd->add_flag("--quiet", budget.quiet, "No summary on the terminal");
+  budget_cmd->footer("Examples:\n  navmc budget scenarios/default.yaml\n"
+                     "  navmc budget scenarios/default-15-random-walk.yaml -o results/rw-budget.h5");
+
   std::string plot_file, plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "Write PNG figures of a result, sweep or Allan file");
   plot_cmd->add_option("result", plot_file, "HDF5 file written by navmc")->required();
@@ -133,6 +144,7 @@ int navmc_main(int argc, char** argv) {
   if (*check_cmd) return cmd_check(check_scenario, check_set);
   if (*allan_cmd) return cmd_allan(allan);
   if (*plot_cmd) return cmd_plot(plot_file, plot_dir);
+  if (*budget_cmd) return cmd_budget(budget);
   if (*bench_cmd) return cmd_bench(bench);
   if (*sweep_cmd) {
     if (sweep_trials >= 0) sweep.trials = sweep_trials;

@@ -7,6 +7,7 @@ add_library(navmc_engine
   beliefs.cpp
   trial.cpp
   ensemble.cpp
+  covariance.cpp
 )
 # The trial of each state size, one unit each (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_engine trial "engine/trial_impl.hpp"

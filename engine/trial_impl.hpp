@@ -15,6 +15,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "engine/error_groups.hpp"
+#include "engine/gnss_update.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 #include "nav/filter/kalman.hpp"
@@ -201,15 +202,7 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
 template <int N>
 double Trial<N>::gnss_update(std::int64_t k, double t) {
   const sim::GnssFix fix = gnss_.measure(t, truth_.state(k), truth_.w_ib_b[static_cast<std::size_t>(k)]);
-  const nav::Geodetic ge = nav::ecef_to_geodetic(filter_.solution().r_eb_e);
-  const Matrix3d C_e_n = nav::C_e_n(ge.latitude, ge.longitude);
-  if (beliefs_.fuse_velocity) {
-    Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Zero();
-    R.block<3, 3>(0, 0) = ned_to_ecef_covariance(C_e_n, beliefs_.gnss_position_var_ned);
-    R.block<3, 3>(3, 3) = ned_to_ecef_covariance(C_e_n, beliefs_.gnss_velocity_var_ned);
-    return filter_.update_position_velocity(fix.r_ea_e, fix.v_ea_e, R).nis;
-  }
-  return filter_.update_position(fix.r_ea_e, ned_to_ecef_covariance(C_e_n, beliefs_.gnss_position_var_ned)).nis;
+  return fuse_gnss_fix<N>(filter_, beliefs_, fix.r_ea_e, fix.v_ea_e).nis;
 }
 
 template <int N>

@@ -1,5 +1,9 @@
 # nav/: the estimator. Depends on Eigen alone; knows nothing of truth, scenarios or trials.
-add_library(navmc_nav
+# navmc_nav_models: Earth, rotations, mechanization, error-state models and the
+# loosely coupled measurement, no filter instance; what the scenario loader
+# needs (the fuzz target links it alone, tests/fuzz/CMakeLists.txt).
+# navmc_nav: those and the filter instances; what a navigation program links.
+add_library(navmc_nav_models
   core/cpu.cpp
   core/rotation.cpp
   core/earth.cpp
@@ -8,22 +12,28 @@ add_library(navmc_nav
   ins/error_model.cpp
   gnss/loosely_coupled.cpp
 )
+target_include_directories(navmc_nav_models PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/navmc>)
+target_link_libraries(navmc_nav_models PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:navmc_options>)
+target_compile_features(navmc_nav_models PUBLIC cxx_std_20)
+
+add_library(navmc::nav_models ALIAS navmc_nav_models)
+
+add_library(navmc_nav)
 # InsGnssFilter<N>, one unit per state size (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_nav ins_gnss_filter "nav/filter/ins_gnss_filter_impl.hpp"
   "template class navmc::nav::InsGnssFilter<@N@>;")
 add_library(navmc::nav ALIAS navmc_nav)
-target_include_directories(navmc_nav PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/navmc>)
-target_link_libraries(navmc_nav PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:navmc_options>)
-target_compile_features(navmc_nav PUBLIC cxx_std_20)
+target_link_libraries(navmc_nav PUBLIC navmc_nav_models PRIVATE $<BUILD_INTERFACE:navmc_options>)
 
 # Install: the library and its headers, exported as navmc::nav (see the
 # top-level CMakeLists.txt for the package files). Headers keep their
 # repository paths under include/navmc, so `#include "nav/core/earth.hpp"`
 # works the same in the tree and installed.
 set_target_properties(navmc_nav PROPERTIES EXPORT_NAME nav)
-install(TARGETS navmc_nav EXPORT navmcTargets
+set_target_properties(navmc_nav_models PROPERTIES EXPORT_NAME nav_models)
+install(TARGETS navmc_nav navmc_nav_models EXPORT navmcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

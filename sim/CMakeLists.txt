@@ -19,4 +19,4 @@ add_library(navmc_sim
 )
 add_library(navmc::sim ALIAS navmc_sim)
 target_include_directories(navmc_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(navmc_sim PUBLIC navmc::nav navmc::analysis PRIVATE $<BUILD_INTERFACE:navmc_options>)
+target_link_libraries(navmc_sim PUBLIC navmc::nav_models navmc::analysis PRIVATE $<BUILD_INTERFACE:navmc_options>)

@@ -44,6 +44,8 @@ navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cp
 
 # ---- engine/: beliefs, trials, the ensemble against theory
 navmc_test(test_engine SOURCES engine/test_beliefs.cpp engine/test_engine.cpp LIBS navmc::cli)
+# The covariance analysis against a matched filter, closed forms and Monte Carlo.
+navmc_test(test_covariance SOURCES engine/test_covariance.cpp LIBS navmc::cli)
 
 # ---- mpi/: the record codec and scenario round trip of the MPI build, in every build
 navmc_test(test_record_codec SOURCES mpi/test_record_codec.cpp LIBS navmc::cli navmc_record_codec)

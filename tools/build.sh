@@ -3,5 +3,6 @@
 set -eu
 cd "$(dirname "$0")/.."
 BUILD_DIR="${NAVMC_BUILD_DIR:-build}"
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+. ./tools/ccache.sh
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release $NAVMC_LAUNCHER "$@" >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)"

@@ -3,7 +3,7 @@
 # Idempotent: checks each package with dpkg-query first, runs apt-get only for the missing ones.
 set -eu
 PKGS="cmake g++ make libeigen3-dev libhdf5-dev libyaml-cpp-dev libcli11-dev libgtest-dev \
-python3 python3-h5py python3-matplotlib python3-numpy hdf5-tools"
+python3 python3-h5py python3-matplotlib python3-numpy hdf5-tools ccache"
 [ "${NAVMC_SETUP_EXTRA:-}" ] && PKGS="$PKGS $NAVMC_SETUP_EXTRA"
 missing=""
 for p in $PKGS; do

@@ -8,6 +8,7 @@ The kind of file is detected from its contents:
   allan  has /tau and /gyro/adev    (/tau (M), /{gyro,accel}/{adev,theory} (M x 3))
   sweep  has /sweep/table           (a group of 1-D columns with attribute `varied`, or a
                                      compound dataset) and /points/NNN laid out like runs
+  budget has /covariance and /budget (navmc budget; README "Covariance analysis")
 PNG files are written to DIR (default: RESULT_plots beside the input) and listed on
 standard output, one per line. Exit status: 0 ok, 2 unknown file, 3 missing package.
 """
@@ -381,6 +382,86 @@ def plot_sweep(f, outdir, title, written):
         save(fig, os.path.join(outdir, f"sweep_{metric}.png"), written)
 
 
+
+# ---------------------------------------------------------------- budgets
+
+def _budget_parts(bg, sources, comps):
+    """Per source, the variance summed over the components `comps` (K)."""
+    return [np.sum(np.asarray(bg[src][...], dtype=float)[:, comps], axis=1) for src in sources]
+
+
+def _top_sources(parts, sources, k, n=7):
+    """Indices of the n largest contributions at epoch k, the rest lumped."""
+    order = sorted(range(len(sources)), key=lambda i: -parts[i][k])
+    return order[:n], order[n:]
+
+
+def plot_budget(f, outdir, title, written):
+    t_raw = np.asarray(f["time"][...], dtype=float)
+    t, tlabel, tscale = time_axis(t_raw)
+    outages = np.asarray(f["outages"][...], dtype=float).reshape(-1, 2) if "outages" in f else []
+    panels = [("position_ned", [0, 1], "horizontal position"), ("position_ned", [2], "vertical position"),
+              ("attitude_ned", [2], "heading"), ("attitude_ned", [0, 1], "tilt")]
+    panels = [p for p in panels if p[0] in f["budget"]]
+    if not panels:
+        return
+    # 1. Stacked variance over time, each panel's sources sorted by their final share.
+    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.2 * len(panels)), sharex=True)
+    axes = np.atleast_1d(axes)
+    for ax, (q, comps, label) in zip(axes, panels):
+        bg = f["budget"][q]
+        sources = attr_list(bg, "sources")
+        units = attr_str(f["covariance"][q], "units", "")
+        scale, unit = display_unit(units, q)
+        parts = _budget_parts(bg, sources, comps)
+        top, rest = _top_sources(parts, sources, len(t) - 1)
+        stack = [parts[i] * scale * scale for i in top]
+        labels = [sources[i] for i in top]
+        if rest:
+            stack.append(np.sum([parts[i] for i in rest], axis=0) * scale * scale)
+            labels.append(f"{len(rest)} others")
+        ax.stackplot(t, *stack, labels=labels, alpha=0.85)
+        filt = np.sum(np.asarray(f["covariance"][q]["filter"][...], dtype=float)[:, comps] ** 2, axis=1)
+        ax.plot(t, filt * scale * scale, "k--", lw=1.2, label="filter's own variance")
+        shade_outages(ax, outages, tscale)
+        ax.set_ylabel(f"{label} variance [{unit}$^2$]")
+        ax.legend(fontsize=7, loc="upper left", ncol=2)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(tlabel)
+    fig.suptitle(f"{title}: error budget (true variance by source)")
+    fig.tight_layout()
+    save(fig, os.path.join(outdir, "budget_time.png"), written)
+
+    # 2. Bars at the final epoch and at the worst epoch of the outages (else the worst epoch).
+    q, comps = "position_ned", [0, 1]
+    if q not in f["budget"]:
+        return
+    bg = f["budget"][q]
+    sources = attr_list(bg, "sources")
+    parts = _budget_parts(bg, sources, comps)
+    total = np.sum(parts, axis=0)
+    inside = np.zeros(len(t_raw), dtype=bool)
+    for a, b in outages:
+        inside |= (t_raw >= a) & (t_raw <= b + 1e-9)
+    worst = int(np.argmax(np.where(inside, total, -1.0))) if inside.any() else int(np.argmax(total))
+    epochs = [(len(t_raw) - 1, f"final, t = {t_raw[-1]:.0f} s"),
+              (worst, f"worst {'outage ' if inside.any() else ''}epoch, t = {t_raw[worst]:.0f} s")]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 0.35 * len(sources) + 2), sharey=True)
+    order = sorted(range(len(sources)), key=lambda i: -parts[i][worst])
+    y = np.arange(len(sources))
+    for ax, (k, label) in zip(axes, epochs):
+        share = np.array([100.0 * parts[i][k] / total[k] if total[k] > 0 else 0.0 for i in order])
+        ax.barh(y, share, color="tab:blue")
+        ax.set_yticks(y)
+        ax.set_yticklabels([sources[i] for i in order], fontsize=8)
+        ax.invert_yaxis()
+        ax.set_xlabel("share of the true horizontal variance [%]")
+        ax.set_title(f"{label}: 1-sigma {math.sqrt(total[k]):.3g} m", fontsize=9)
+        ax.grid(axis="x", alpha=0.3)
+    fig.suptitle(f"{title}: horizontal position budget")
+    fig.tight_layout()
+    save(fig, os.path.join(outdir, "budget_bars.png"), written)
+
 # ---------------------------------------------------------------- main
 
 def detect(f):
@@ -390,11 +471,13 @@ def detect(f):
         return "allan"
     if "errors" in f:
         return "run"
+    if "covariance" in f and "budget" in f:
+        return "budget"
     return None
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="Plot a navmc result file (run, Allan or sweep).")
+    p = argparse.ArgumentParser(description="Plot a navmc result file (run, Allan, sweep or budget).")
     p.add_argument("result", help="result file (.h5)")
     p.add_argument("-o", "--output", help="output directory (default: RESULT_plots)")
     p.add_argument("--trials", type=int, default=5, help="individual trials drawn (default 5)")
@@ -416,6 +499,8 @@ def main(argv=None):
             plot_run(f, outdir, title, written, max_trials=a.trials)
         elif kind == "allan":
             plot_allan(f, outdir, title, written)
+        elif kind == "budget":
+            plot_budget(f, outdir, title, written)
         elif kind == "sweep":
             plot_sweep(f, outdir, title, written)
             if a.points and "points" in f:
@@ -428,7 +513,7 @@ def main(argv=None):
                     plot_run(g, sub, f"{scenario_name(g, title)} [{name}]", written,
                              max_trials=a.trials)
         else:
-            print(f"navmc plot: {a.result} is not a navmc run, Allan or sweep file",
+            print(f"navmc plot: {a.result} is not a navmc run, Allan, sweep or budget file",
                   file=sys.stderr)
             return 2
     for path in written:

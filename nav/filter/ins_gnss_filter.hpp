@@ -129,6 +129,12 @@ class InsGnssFilter {
   /// Corrected angular rate w^_ib_b of the last IMU interval [rad/s].
   const Vector3d& corrected_angular_rate() const { return w_ib_b_; }
   int rejected_updates() const { return rejected_updates_; }
+  /// The gain K and measurement matrix H of the last update (accepted or
+  /// not): the first last_update_dim() columns of K and rows of H are valid
+  /// (consider rows of K are zero). For covariance analysis (engine/covariance.hpp).
+  const Eigen::Matrix<double, N, 6>& last_gain() const { return K_; }
+  const Eigen::Matrix<double, 6, N>& last_measurement_matrix() const { return H_; }
+  int last_update_dim() const { return last_dim_; }
   /// P symmetric (to 1e-9 of its largest element), positive definite (LLT),
   /// and P, x and the INS state all finite.
   bool healthy() const;
@@ -151,6 +157,9 @@ class InsGnssFilter {
   Vector3d w_ib_b_ = Vector3d::Zero();   // last corrected angular rate [rad/s]
   Vector3d f_ib_b_ = Vector3d::Zero();   // last corrected specific force [m/s^2]
   DynamicsAccumulator<N> block_;
+  Eigen::Matrix<double, N, 6> K_ = Eigen::Matrix<double, N, 6>::Zero();  // last gain (first last_dim_ columns)
+  Eigen::Matrix<double, 6, N> H_ = Eigen::Matrix<double, 6, N>::Zero();  // last H (first last_dim_ rows)
+  int last_dim_ = 0;
   int rejected_updates_ = 0;
   int steps_since_orthonormal_ = 0;  // mechanization steps since the last DCM orthonormalization
 };

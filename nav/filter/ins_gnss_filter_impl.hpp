@@ -120,6 +120,9 @@ UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z
   out.dim = M;
   out.innovation.template head<M>() = k.innovation;
   out.S.template topLeftCorner<M, M>() = k.S;
+  K_.template leftCols<M>() = k.K;
+  H_.template topRows<M>() = H;
+  last_dim_ = M;
   if (!k.accepted) {
     ++rejected_updates_;
     return out;

@@ -574,11 +574,14 @@ void structured_transition_apply(Eigen::Matrix<double, N, 1>& x, const Structure
 /// Discrete variance of each sensor state over T from its driving PSD q and
 /// dynamics fs: q T for a random walk (fs = 0), exact for a Gauss-Markov
 /// state, q (1 - exp(2 fs T)) / (-2 fs) = sigma^2 (1 - exp(-2 T / tau)).
+/// S may be Eigen::Dynamic (engine/covariance.cpp).
 template <int S>
 Eigen::Matrix<double, S, 1> sensor_noise(const Eigen::Matrix<double, S, 1>& q, const Eigen::Matrix<double, S, 1>& fs,
                                          double T) {
   Eigen::Matrix<double, S, 1> d;
-  for (int i = 0; i < S; ++i) d(i) = fs(i) == 0.0 ? q(i) * T : q(i) * std::expm1(2.0 * fs(i) * T) / (2.0 * fs(i));
+  d.resizeLike(q);
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    d(i) = fs(i) == 0.0 ? q(i) * T : q(i) * std::expm1(2.0 * fs(i) * T) / (2.0 * fs(i));
   return d;
 }
 

@@ -8,8 +8,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 target_compile_options(navmc_options INTERFACE -fsanitize=fuzzer-no-link)
 
-add_executable(fuzz_scenario fuzz_scenario.cpp)
-target_link_libraries(fuzz_scenario PRIVATE navmc::cli navmc_options)
-target_compile_definitions(fuzz_scenario PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Only the loader: the scenario (app/, engine/ specs) on top of the config
+# parsers, sim/ and nav/'s models; no filter or trial instance (those are 20
+# units of fixed-size Eigen code, most of this build's time when they were in).
+add_executable(fuzz_scenario fuzz_scenario.cpp
+  ${PROJECT_SOURCE_DIR}/app/scenario.cpp ${PROJECT_SOURCE_DIR}/app/effective.cpp
+  ${PROJECT_SOURCE_DIR}/engine/scenario.cpp)
+target_link_libraries(fuzz_scenario PRIVATE navmc::config navmc_options)
+target_compile_definitions(fuzz_scenario PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  NAVMC_DEFAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 set_target_properties(fuzz_scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

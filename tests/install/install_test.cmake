@@ -42,11 +42,12 @@ foreach(h include/navmc/nav/core/earth.hpp include/navmc/nav/filter/ins_gnss_fil
     message(FATAL_ERROR "install_package: header ${h} not installed")
   endif()
 endforeach()
-# Only the public libraries: no app/sim/io code leaks into the package.
+# Only the public libraries: no app/sim/io code leaks into the package
+# (navmc_nav_models is navmc::nav's model part, nav/CMakeLists.txt).
 file(GLOB_RECURSE libs ${prefix}/*.a ${prefix}/*.so)
 list(LENGTH libs n_libs)
-if(NOT n_libs EQUAL 2)
-  message(FATAL_ERROR "install_package: expected navmc_nav and navmc_analysis only, installed: ${libs}")
+if(NOT n_libs EQUAL 3)
+  message(FATAL_ERROR "install_package: expected navmc_nav, navmc_nav_models and navmc_analysis only, installed: ${libs}")
 endif()
 
 # 2. Configure the outside project against the prefix only.

@@ -1,0 +1,235 @@
+// navmc budget: the covariance analysis and error budget of a scenario's
+// filter (engine/covariance.hpp) to HDF5 (layout in the README "Covariance
+// analysis and error budget"), a CSV of the final budget, and a summary.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/io/h5.hpp"
+#include "analysis/io/run_file.hpp"
+#include "analysis/io/temp_file.hpp"
+#include "app/commands.hpp"
+#include "app/config/node.hpp"
+#include "app/scenario.hpp"
+#include "app/budget.hpp"
+#include "engine/covariance.hpp"
+#include "navmc/version.hpp"
+#include "sim/trajectory/trajectory.hpp"
+
+namespace navmc::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+using engine::CovarianceQuantity;
+using engine::CovarianceResult;
+using engine::ErrorGroup;
+
+// Each source's share of a sum of components' variances at epoch k, largest first.
+std::vector<std::pair<std::string, double>> shares(const CovarianceResult& r, const CovarianceQuantity& q, int k,
+                                                   std::initializer_list<int> components) {
+  std::vector<std::pair<std::string, double>> out;
+  double total = 0.0;
+  for (int c : components) total += q.true_sigma(k, c) * q.true_sigma(k, c);
+  for (std::size_t s = 0; s < r.sources.size(); ++s) {
+    double v = 0.0;
+    for (int c : components) v += q.budget[s](k, c);
+    out.push_back({r.sources[s], total > 0.0 ? 100.0 * v / total : 0.0});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  return out;
+}
+
+double rss(const Eigen::MatrixXd& m, int k, std::initializer_list<int> components) {
+  double v = 0.0;
+  for (int c : components) v += m(k, c) * m(k, c);
+  return std::sqrt(v);
+}
+
+void print_line(const CovarianceResult& r, const CovarianceQuantity& q, const char* label, int k,
+                std::initializer_list<int> comps, double scale, const char* unit) {
+  const double t = rss(q.true_sigma, k, comps), f = rss(q.filter_sigma, k, comps);
+  std::printf("  %-22s %8.0f s %12.4g %12.4g %10.3f   %s\n", label, r.time[static_cast<std::size_t>(k)], t * scale,
+              f * scale, f > 0.0 ? t / f : 0.0, unit);
+  if (r.sources.empty()) return;
+  const auto sh = shares(r, q, k, comps);
+  std::printf("  %-22s ", "");
+  for (std::size_t i = 0; i < sh.size() && i < 5; ++i) std::printf("%s%s %.1f%%", i ? ", " : "", sh[i].first.c_str(), sh[i].second);
+  std::printf("\n");
+}
+
+int argmax_rss(const Eigen::MatrixXd& m, std::initializer_list<int> comps) {
+  int best = 0;
+  double v = -1.0;
+  for (int k = 0; k < m.rows(); ++k)
+    if (rss(m, k, comps) > v) {
+      v = rss(m, k, comps);
+      best = k;
+    }
+  return best;
+}
+
+void print_budget_summary(const engine::Scenario& s, const CovarianceResult& r, double seconds,
+                          const fs::path& out, const fs::path& csv) {
+  std::printf("\nnavmc budget: %s  (%d-state filter, %d GNSS fixes, %zu error sources, %.2f s)\n", s.name.c_str(),
+              r.state_size, r.updates, r.sources.size(), seconds);
+  std::printf("  %-22s %10s %12s %12s %10s\n", "1-sigma", "at", "true", "filter", "true/filter");
+  const int K = static_cast<int>(r.time.size()) - 1;
+  if (const CovarianceQuantity* p = r.find(ErrorGroup::position_ned)) {
+    print_line(r, *p, "horizontal, final", K, {0, 1}, 1.0, "m");
+    print_line(r, *p, "horizontal, maximum", argmax_rss(p->true_sigma, {0, 1}), {0, 1}, 1.0, "m");
+    print_line(r, *p, "vertical, final", K, {2}, 1.0, "m");
+    print_line(r, *p, "vertical, maximum", argmax_rss(p->true_sigma, {2}), {2}, 1.0, "m");
+  }
+  if (const CovarianceQuantity* a = r.find(ErrorGroup::attitude_ned)) {
+    constexpr double deg = 180.0 / 3.14159265358979323846;
+    print_line(r, *a, "heading, final", K, {2}, deg, "deg");
+  }
+  std::printf("  (true/filter above 1: the filter is overconfident; shares are of the true variance)\n");
+  std::printf("  results: %s\n  budget table: %s\n", out.string().c_str(), csv.string().c_str());
+}
+
+std::string labels_of(const engine::ErrorGroupInfo& g, int i) {
+  return std::string(engine::axis_labels(g.axes)[static_cast<std::size_t>(i)]);
+}
+
+}  // namespace
+
+void write_budget_file(analysis::h5::Group& root, const engine::Scenario& s, const CovarianceResult& r) {
+  root.set_attr("navmc_version", std::string(navmc::version));
+  root.set_attr("scenario", s.resolved_yaml);
+  root.set_attr("name", s.name);
+  root.set_attr("created", analysis::h5::iso8601_utc_now());
+  root.set_attr("kind", "budget");
+  root.set_attr("state_size", static_cast<std::int64_t>(r.state_size));
+  root.set_attr("gnss_updates", static_cast<std::int64_t>(r.updates));
+  root.write("time", r.time).set_attr("units", "s");
+  auto cov = root.require_group("covariance");
+  auto bud = root.require_group("budget");
+  for (const CovarianceQuantity& q : r.quantities) {
+    const engine::ErrorGroupInfo& g = engine::info(q.group);
+    std::vector<std::string> axes;
+    for (int i = 0; i < g.dim; ++i) axes.push_back(labels_of(g, i));
+    auto qg = cov.require_group(std::string(g.name));
+    qg.set_attr("units", std::string(g.unit));
+    qg.set_attr("axes", axes);
+    qg.write("true", analysis::RowMatrixXd(q.true_sigma)).set_attr("units", std::string(g.unit));
+    qg.write("filter", analysis::RowMatrixXd(q.filter_sigma)).set_attr("units", std::string(g.unit));
+    qg.write("mean", analysis::RowMatrixXd(q.mean)).set_attr("units", std::string(g.unit));
+    if (r.sources.empty()) continue;
+    auto bg = bud.require_group(std::string(g.name));
+    bg.set_attr("units", std::string(g.unit) + "^2");
+    bg.set_attr("axes", axes);
+    bg.set_attr("sources", r.sources);
+    for (std::size_t si = 0; si < r.sources.size(); ++si)
+      bg.write(r.sources[si], analysis::RowMatrixXd(q.budget[si])).set_attr("units", std::string(g.unit) + "^2");
+  }
+  const char* nees[3] = {"expected_nees_position", "expected_nees_velocity", "expected_nees_attitude"};
+  for (int b = 0; b < 3; ++b) {
+    auto d = cov.write(nees[b], r.expected_nees[static_cast<std::size_t>(b)]);
+    d.set_attr("dof", static_cast<std::int64_t>(3));
+  }
+  std::vector<double> outages;
+  for (const auto& o : s.gnss.outages) {
+    outages.push_back(o.start);
+    outages.push_back(o.start + o.duration);
+  }
+  root.write("outages", outages.data(), {static_cast<std::uint64_t>(s.gnss.outages.size()), 2});
+}
+
+std::string budget_csv(const CovarianceResult& r) {
+  std::string out = "quantity,component,unit,source,variance,share_percent\n";
+  const int k = static_cast<int>(r.time.size()) - 1;
+  char buf[96];
+  auto rows = [&](const std::string& name, const std::string& comp, const std::string& unit, const CovarianceQuantity& q,
+                  std::initializer_list<int> comps) {
+    double total = 0.0;
+    for (int c : comps) total += q.true_sigma(k, c) * q.true_sigma(k, c);
+    for (std::size_t s = 0; s < r.sources.size(); ++s) {
+      double v = 0.0;
+      for (int c : comps) v += q.budget[s](k, c);
+      std::snprintf(buf, sizeof buf, ",%.9g,%.4f\n", v, total > 0.0 ? 100.0 * v / total : 0.0);
+      out += name + "," + comp + "," + unit + "^2," + r.sources[s] + buf;
+    }
+    std::snprintf(buf, sizeof buf, ",%.9g,%.4f\n", total, 100.0);
+    out += name + "," + comp + "," + unit + "^2,total" + buf;
+  };
+  for (const CovarianceQuantity& q : r.quantities) {
+    const engine::ErrorGroupInfo& g = engine::info(q.group);
+    for (int i = 0; i < g.dim; ++i) rows(std::string(g.name), labels_of(g, i), std::string(g.unit), q, {i});
+    if (q.group == ErrorGroup::position_ned) rows(std::string(g.name), "horizontal", std::string(g.unit), q, {0, 1});
+  }
+  return out;
+}
+
+int cmd_budget(const BudgetCommand& c) {
+  fs::path out, csv;
+  engine::Scenario s;
+  try {
+    s = load_scenario(c.scenario, c.set);
+    try {
+      engine::check_covariance_scenario(s);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(c.scenario + ": " + e.what());
+    }
+    out = prepare_output(c.output, "results/" + s.name + "-budget.h5", c.force);
+    csv = fs::path(out).replace_extension(".csv");
+    if (fs::exists(csv) && !c.force) throw ConfigError(csv.string() + ": output file exists (use --force to overwrite)");
+  } catch (const ConfigError& e) {
+    error_line(e.what());
+    return kExitBadInput;
+  }
+  try {
+    std::optional<analysis::h5::AtomicFile> file;
+    try {
+      file.emplace(out);
+    } catch (const std::exception& e) {
+      error_line(out.string() + ": cannot write output: " + e.what());
+      return kExitBadInput;
+    }
+    sim::Truth truth;
+    try {
+      truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+    } catch (const sim::TrajectoryError& e) {
+      error_line(c.scenario + ": trajectory: " + e.what());
+      return kExitBadInput;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const CovarianceResult r = engine::covariance_analysis(s, truth, {}, &stop_flag());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.interrupted) {
+      error_line("interrupted; nothing written");
+      return kExitInterrupted;
+    }
+    write_budget_file(file->root(), s, r);
+    // The CSV beside it, written to a temporary and renamed, then the HDF5 file.
+    const fs::path tmp = analysis::io::temp_path_for(csv);
+    {
+      std::ofstream f(tmp, std::ios::binary);
+      f << budget_csv(r);
+      f.close();
+      if (!f) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw std::runtime_error(csv.string() + ": cannot write");
+      }
+    }
+    file->commit();
+    fs::rename(tmp, csv);
+    if (!c.quiet) print_budget_summary(s, r, seconds, out, csv);
+    return kExitOk;
+  } catch (const std::exception& e) {
+    error_line(e.what());
+    return kExitRuntime;
+  }
+}
+
+}  // namespace navmc::app

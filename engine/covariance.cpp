@@ -1,0 +1,633 @@
+#include "engine/covariance.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <Eigen/Cholesky>
+
+#include "engine/beliefs.hpp"
+#include "engine/gnss_update.hpp"
+#include "nav/core/earth.hpp"
+#include "nav/filter/ins_gnss_filter.hpp"
+#include "nav/gnss/loosely_coupled.hpp"
+#include "nav/ins/error_model.hpp"
+#include "sim/gnss/gnss_model.hpp"
+
+namespace navmc::engine {
+
+const CovarianceQuantity* CovarianceResult::find(ErrorGroup g) const {
+  for (const CovarianceQuantity& q : quantities)
+    if (q.group == g) return &q;
+  return nullptr;
+}
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+
+// The truth model's error state: every eq. (4) term, bias instability as
+// Gauss-Markov states (the 48-state layout), then the GNSS correlated error.
+constexpr nav::StateLayout kTruth = nav::state_layout(nav::StateSet::g_sensitivity, true, nav::kNoTerms);
+constexpr int kTruthStates = kTruth.size;  // 48
+constexpr int kCorr = kTruthStates;        // 3 correlated-error states (NED)
+constexpr int kApplied = kCorr + 3;        // the filter's applied sensor estimate, N - 9 states
+static_assert(kTruthStates == 48);
+
+// One error source: its part of the initial covariance (as a factor L0 L0^T
+// for a random constant, dense for a process) and of the noise.
+struct Source {
+  std::string name;
+  bool low_rank = false;  // a random constant: the contribution is L L^T, L propagated (n x r)
+  MatrixXd L0;            // n x r (low_rank)
+  MatrixXd Y0;            // n x n (process sources)
+  Vector3d gyro_psd = Vector3d::Zero();   // white noise per body axis [rad^2/s]
+  Vector3d accel_psd = Vector3d::Zero();  // [m^2/s^3]
+  VectorXd sensor_psd;                    // n - 9: driving PSD of the s and c states
+  Vector3d pos_var_ned = Vector3d::Zero();  // white GNSS position noise [m^2]
+  Vector3d vel_var_ned = Vector3d::Zero();  // white GNSS velocity noise [m^2/s^2]
+};
+
+Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
+
+struct Triad {
+  const char* prefix;
+  const sim::SensorSpec* spec;
+  int bias, gm, scale, cross;  // truth-layout indices
+  bool gyro;
+};
+
+// The sources of the scenario (non-zero terms only), and the deterministic
+// initial y of the terms' fixed values (mean0).
+std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_n0, bool fuse_velocity,
+                                  VectorXd& mean0) {
+  const int S = n - 9;
+  const double dt = 1.0 / s.imu.rate_hz;
+  std::vector<Source> out;
+  auto make = [&](std::string name, bool low_rank, int rank) {
+    Source src;
+    src.name = std::move(name);
+    src.low_rank = low_rank;
+    if (low_rank)
+      src.L0 = MatrixXd::Zero(n, rank);
+    else
+      src.Y0 = MatrixXd::Zero(n, n);
+    src.sensor_psd = VectorXd::Zero(S);
+    return src;
+  };
+  mean0 = VectorXd::Zero(n);
+  const InitialErrorSpec& ie = s.initial_errors;
+  const std::pair<const char*, std::pair<const Vector3d*, const Vector3d*>> initial[] = {
+      {"initial_errors.attitude", {&ie.attitude_sigma, &ie.attitude_value}},
+      {"initial_errors.velocity", {&ie.velocity_sigma, &ie.velocity_value}},
+      {"initial_errors.position", {&ie.position_sigma, &ie.position_value}}};
+  for (int b = 0; b < 3; ++b) {
+    const Vector3d& sigma = *initial[b].second.first;
+    mean0.segment<3>(3 * b) = C_e_n0.transpose() * *initial[b].second.second;  // NED -> ECEF
+    if (sigma.isZero()) continue;
+    Source src = make(initial[b].first, true, 3);
+    src.L0.block<3, 3>(3 * b, 0) = C_e_n0.transpose() * sigma.asDiagonal();
+    out.push_back(std::move(src));
+  }
+  const Triad triads[] = {{"imu.accel", &s.imu.accel, nav::ix::ba, kTruth.gma, kTruth.sa, kTruth.ma, false},
+                          {"imu.gyro", &s.imu.gyro, nav::ix::bg, kTruth.gmg, kTruth.sg, kTruth.mg, true}};
+  for (const Triad& t : triads) {
+    const sim::SensorSpec& m = *t.spec;
+    const std::string p = t.prefix;
+    mean0.segment<3>(t.bias) = m.bias.value;
+    mean0.segment<3>(t.scale) = m.scale_factor.value;
+    for (int k = 0; k < 6; ++k) mean0(t.cross + k) = m.cross_coupling.value(nav::offdiag_row[k], nav::offdiag_col[k]);
+    if (!m.bias.sigma.isZero()) {
+      Source src = make(p + ".bias", true, 3);
+      src.L0.block<3, 3>(t.bias, 0) = m.bias.sigma.asDiagonal();
+      out.push_back(std::move(src));
+    }
+    if (!m.bias_instability.sigma.isZero() && m.bias_instability.correlation_time > 0.0) {
+      Source src = make(p + ".bias_instability", false, 0);
+      src.Y0.diagonal().segment<3>(t.gm) = sq(m.bias_instability.sigma);
+      src.sensor_psd.segment<3>(t.gm - 9) = nav::gauss_markov_psd(m.bias_instability.sigma, m.bias_instability.correlation_time);
+      out.push_back(std::move(src));
+    }
+    if (!m.random_walk.isZero()) {
+      Source src = make(p + ".random_walk", false, 0);
+      src.sensor_psd.segment<3>(t.bias - 9) = sq(m.random_walk);
+      out.push_back(std::move(src));
+    }
+    if (!m.noise.isZero()) {
+      Source src = make(p + ".noise", false, 0);
+      (t.gyro ? src.gyro_psd : src.accel_psd) = sq(m.noise);
+      out.push_back(std::move(src));
+    }
+    if (!m.quantization.isZero()) {
+      // White-noise equivalent: q^2 / 12 per sample, a PSD of q^2 / (12 dt).
+      Source src = make(p + ".quantization", false, 0);
+      (t.gyro ? src.gyro_psd : src.accel_psd) = sq(m.quantization) / (12.0 * dt);
+      out.push_back(std::move(src));
+    }
+    if (!m.scale_factor.sigma.isZero()) {
+      Source src = make(p + ".scale_factor", true, 3);
+      src.L0.block<3, 3>(t.scale, 0) = m.scale_factor.sigma.asDiagonal();
+      out.push_back(std::move(src));
+    }
+    if (!m.cross_coupling.sigma.isZero()) {
+      Source src = make(p + ".cross_coupling", true, 6);
+      for (int k = 0; k < 6; ++k)
+        src.L0(t.cross + k, k) = m.cross_coupling.sigma(nav::offdiag_row[k], nav::offdiag_col[k]);
+      out.push_back(std::move(src));
+    }
+  }
+  const sim::MatrixTerm& G = s.imu.gyro.g_sensitivity;
+  for (int k = 0; k < 9; ++k) mean0(kTruth.gg + k) = G.value(k / 3, k % 3);
+  if (!G.sigma.isZero()) {
+    Source src = make("imu.gyro.g_sensitivity", true, 9);
+    for (int k = 0; k < 9; ++k) src.L0(kTruth.gg + k, k) = G.sigma(k / 3, k % 3);
+    out.push_back(std::move(src));
+  }
+  if (s.gnss.enabled) {
+    if (!s.gnss.position_noise.isZero()) {
+      Source src = make("gnss.position_noise", false, 0);
+      src.pos_var_ned = sq(s.gnss.position_noise);
+      out.push_back(std::move(src));
+    }
+    if (fuse_velocity && !s.gnss.velocity_noise.isZero()) {
+      Source src = make("gnss.velocity_noise", false, 0);
+      src.vel_var_ned = sq(s.gnss.velocity_noise);
+      out.push_back(std::move(src));
+    }
+    const sim::CorrelatedPositionError& c = s.gnss.correlated_position_error;
+    if (!c.sigma.isZero() && c.correlation_time > 0.0) {
+      Source src = make("gnss.correlated_position_error", false, 0);
+      src.Y0.diagonal().segment<3>(kCorr) = sq(c.sigma);
+      src.sensor_psd.segment<3>(kCorr - 9) = nav::gauss_markov_psd(c.sigma, c.correlation_time);
+      out.push_back(std::move(src));
+    }
+  }
+  return out;
+}
+
+// The sum of every source: the total truth model.
+Source total_source(const std::vector<Source>& sources, int n) {
+  Source t;
+  t.name = "total";
+  t.Y0 = MatrixXd::Zero(n, n);
+  t.sensor_psd = VectorXd::Zero(n - 9);
+  for (const Source& s : sources) {
+    if (s.low_rank)
+      t.Y0.noalias() += s.L0 * s.L0.transpose();
+    else
+      t.Y0 += s.Y0;
+    t.gyro_psd += s.gyro_psd;
+    t.accel_psd += s.accel_psd;
+    t.sensor_psd += s.sensor_psd;
+    t.pos_var_ned += s.pos_var_ned;
+    t.vel_var_ned += s.vel_var_ned;
+  }
+  return t;
+}
+
+// One block's transition of y: Phi = [A B; 0 diag(d)] (navigation rows dense).
+struct Transition {
+  Matrix9d A;
+  MatrixXd B;  // 9 x (n - 9)
+  VectorXd d;  // n - 9
+  MatrixXd dd;  // d d^T
+  VectorXd fs;  // n - 9: diagonal of the continuous dynamics
+};
+
+// The covariance of each source (and of the total) and the mean, propagated together.
+class JointPropagation {
+ public:
+  JointPropagation(int n, std::vector<Source> sources, bool budget, const VectorXd& mean0)
+      : n_(n), sources_(std::move(sources)), mean_(mean0) {
+    total_ = total_source(sources_, n);
+    Y_total_ = total_.Y0;
+    if (budget)
+      for (const Source& s : sources_) {
+        if (s.low_rank)
+          L_.push_back(s.L0);
+        else
+          L_.push_back(s.Y0);
+      }
+    else
+      sources_.clear();
+    X_.resize(9, 9);
+    Z_.resize(9, n - 9);
+  }
+
+  // P <- Phi (P + Q/2) Phi^T + Q/2 (trapezoidal) or Phi P Phi^T + Q (first
+  // order), the same split of Q as nav::structured_predict.
+  void predict(const Transition& Phi, const Matrix3d& C_b_e, double T, nav::Discretization method) {
+    const bool trapezoidal = method == nav::Discretization::trapezoidal;
+    auto propagate_full = [&](MatrixXd& Y, const Source& src) {
+      const VectorXd qd = nav::sensor_noise<Eigen::Dynamic>(src.sensor_psd, Phi.fs, T);
+      if (trapezoidal) {
+        const VectorXd half = qd.cwiseQuotient((Phi.d.cwiseAbs2().array() + 1.0).matrix());
+        add_noise(Y, src, C_b_e, 0.5 * T, half);
+        congruence(Y, Phi);
+        add_noise(Y, src, C_b_e, 0.5 * T, half);
+      } else {
+        congruence(Y, Phi);
+        add_noise(Y, src, C_b_e, T, qd);
+      }
+    };
+    propagate_full(Y_total_, total_);
+    for (std::size_t i = 0; i < sources_.size(); ++i) {
+      if (sources_[i].low_rank)
+        transform(L_[i], Phi);
+      else
+        propagate_full(L_[i], sources_[i]);
+    }
+    transform(mean_, Phi);
+  }
+
+  // y <- y + GK z, z = Hy y + v (v: each source's white GNSS noise, R_e).
+  void update(const MatrixXd& GK, const MatrixXd& Hy, const Matrix3d& C_n_e) {
+    const int m = static_cast<int>(Hy.rows());
+    auto R_of = [&](const Source& s) {
+      MatrixXd R = MatrixXd::Zero(m, m);
+      R.topLeftCorner(3, 3) = C_n_e * s.pos_var_ned.asDiagonal() * C_n_e.transpose();
+      if (m == 6) R.bottomRightCorner(3, 3) = C_n_e * s.vel_var_ned.asDiagonal() * C_n_e.transpose();
+      return R;
+    };
+    auto update_full = [&](MatrixXd& Y, const Source& s) {
+      const MatrixXd W = Y * Hy.transpose();     // n x m
+      MatrixXd M = Hy * W;                        // m x m
+      M += R_of(s);
+      const MatrixXd V = GK * M;                  // n x m
+      Y.noalias() += GK * W.transpose();
+      Y.noalias() += W * GK.transpose();
+      Y.noalias() += V * GK.transpose();
+    };
+    update_full(Y_total_, total_);
+    for (std::size_t i = 0; i < sources_.size(); ++i) {
+      if (sources_[i].low_rank) {
+        const MatrixXd HL = Hy * L_[i];
+        L_[i].noalias() += GK * HL;
+      } else {
+        update_full(L_[i], sources_[i]);
+      }
+    }
+    const VectorXd Hm = Hy * mean_;
+    mean_.noalias() += GK * Hm;
+  }
+
+  const MatrixXd& total() const { return Y_total_; }
+  const VectorXd& mean() const { return mean_; }
+  std::size_t source_count() const { return sources_.size(); }
+  // Variance of o^T y (o: sparse, (index, coefficient) pairs) under source i.
+  template <class Terms>
+  double source_variance(std::size_t i, const Terms& o) const {
+    if (sources_[i].low_rank) {
+      Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(L_[i].cols());
+      for (const auto& [j, c] : o) r.noalias() += c * L_[i].row(j);
+      return r.squaredNorm();
+    }
+    return quadratic(L_[i], o);
+  }
+  template <class Terms>
+  static double quadratic(const MatrixXd& Y, const Terms& o) {
+    double v = 0.0;
+    for (const auto& [i, a] : o)
+      for (const auto& [j, b] : o) v += a * b * Y(i, j);
+    return v;
+  }
+
+ private:
+  static void add_noise(MatrixXd& Y, const Source& s, const Matrix3d& C, double c, const VectorXd& sensor) {
+    Y.block<3, 3>(nav::ix::att, nav::ix::att).noalias() += c * (C * s.gyro_psd.asDiagonal() * C.transpose());
+    Y.block<3, 3>(nav::ix::vel, nav::ix::vel).noalias() += c * (C * s.accel_psd.asDiagonal() * C.transpose());
+    Y.diagonal().tail(sensor.size()) += sensor;
+  }
+  // Y <- Phi Y Phi^T: X = A Ynn + B Ysn, Z = A Yns + B Yss,
+  // Ynn' = X A^T + Z B^T, Yns' = Z D, Yss' = D Yss D.
+  void congruence(MatrixXd& Y, const Transition& Phi) {
+    const Eigen::Index S = n_ - 9;
+    X_.noalias() = Phi.A * Y.topLeftCorner(9, 9);
+    X_.noalias() += Phi.B * Y.bottomLeftCorner(S, 9);
+    Z_.noalias() = Phi.A * Y.topRightCorner(9, S);
+    Z_.noalias() += Phi.B * Y.bottomRightCorner(S, S);
+    Matrix9d nn;
+    nn.noalias() = X_ * Phi.A.transpose();
+    nn.noalias() += Z_ * Phi.B.transpose();
+    Y.topLeftCorner(9, 9) = 0.5 * (nn + nn.transpose());
+    Y.topRightCorner(9, S) = Z_ * Phi.d.asDiagonal();
+    Y.bottomLeftCorner(S, 9) = Y.topRightCorner(9, S).transpose();
+    Y.bottomRightCorner(S, S).array() *= Phi.dd.array();
+  }
+  // L <- Phi L (a factor or a vector).
+  template <class M>
+  void transform(M& L, const Transition& Phi) {
+    const Eigen::Index S = n_ - 9;
+    const MatrixXd top = Phi.A * L.topRows(9) + Phi.B * L.bottomRows(S);
+    L.bottomRows(S) = Phi.d.asDiagonal() * L.bottomRows(S);
+    L.topRows(9) = top;
+  }
+
+  int n_;
+  std::vector<Source> sources_;
+  Source total_;
+  MatrixXd Y_total_;
+  std::vector<MatrixXd> L_;  // per source: factor (low rank) or covariance
+  VectorXd mean_;
+  MatrixXd X_, Z_;
+};
+
+using Terms = std::vector<std::pair<int, double>>;
+
+// The rows of one quantity's error as combinations of y, and how its filter
+// variance is read from P (the trial's put_ned / put_body / put_elements).
+struct QuantityMap {
+  ErrorGroup group;
+  int dim = 3;
+  bool ned = false;
+  int nav_block = 0;                // ned: the ECEF block of dn
+  std::vector<Terms> body_rows;     // !ned: each component's terms (filter-independent of C_n_e)
+  std::vector<std::pair<int, int>> filter_index;  // !ned: P indices summed for the variance (second -1: none)
+};
+
+}  // namespace
+
+std::vector<std::string> error_sources(const Scenario& s) {
+  VectorXd mean0;
+  const std::vector<Source> src = build_sources(s, kApplied + 6, Matrix3d::Identity(), fuses_velocity(s), mean0);
+  std::vector<std::string> names;
+  for (const Source& x : src) names.push_back(x.name);
+  return names;
+}
+
+void check_covariance_scenario(const Scenario& s) {
+  if (s.filter.options.discretization == nav::Discretization::van_loan)
+    throw std::invalid_argument(
+        "filter.discretization: van_loan is not available to the covariance analysis; use trapezoidal");
+}
+
+namespace {
+
+template <int N>
+CovarianceResult analyse(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& opt,
+                         const std::atomic<bool>* stop) {
+  constexpr int S_f = N - 9;
+  constexpr int n = kApplied + S_f;
+  const FilterBeliefs beliefs = [&] {
+    FilterBeliefs b = make_beliefs(s);
+    b.config.gate_threshold = 0.0;  // every fix is taken
+    return b;
+  }();
+  const nav::StateLayout Lf = nav::state_layout(beliefs.config);
+  const nav::NavState truth0 = truth.state(0);
+  const nav::Geodetic g0 = nav::ecef_to_geodetic(truth0.r_eb_e);
+  const Matrix3d C_e_n0 = nav::C_e_n(g0.latitude, g0.longitude);
+  nav::InsGnssFilter<N> filter(beliefs.config, truth0, initial_covariance<N>(beliefs.prior, C_e_n0, Lf),
+                               nav::ImuErrorEstimate{});
+  const double dt = 1.0 / s.imu.rate_hz;
+  const nav::Discretization method = beliefs.config.discretization;
+
+  // Filter sensor state j (index 9 + j) -> the truth state of the same term.
+  std::array<int, S_f> to_truth{};
+  auto map_block = [&](int f, int t, int len) {
+    if (f < 0) return;
+    for (int i = 0; i < len; ++i)
+      if (f + i - 9 >= 0 && f + i - 9 < S_f) to_truth[static_cast<std::size_t>(f + i - 9)] = t + i;
+  };
+  map_block(nav::ix::ba, nav::ix::ba, 3);
+  map_block(nav::ix::bg, nav::ix::bg, 3);
+  map_block(Lf.sa, kTruth.sa, 3);
+  map_block(Lf.sg, kTruth.sg, 3);
+  map_block(Lf.ma, kTruth.ma, 6);
+  map_block(Lf.mg, kTruth.mg, 6);
+  map_block(Lf.gg, kTruth.gg, 9);
+  map_block(Lf.gma, kTruth.gma, 3);
+  map_block(Lf.gmg, kTruth.gmg, 3);
+
+  // The truth's sensor dynamics (only the Gauss-Markov correlation times enter F).
+  nav::ImuNoiseModel truth_model;
+  if (s.imu.accel.bias_instability.correlation_time > 0.0)
+    truth_model.accel_bias_tau = s.imu.accel.bias_instability.correlation_time;
+  if (s.imu.gyro.bias_instability.correlation_time > 0.0)
+    truth_model.gyro_bias_tau = s.imu.gyro.bias_instability.correlation_time;
+  const double tau_c = s.gnss.correlated_position_error.correlation_time;
+  // The filter's sensor dynamics: constant (they depend on its correlation times only).
+  const Eigen::Matrix<double, S_f, 1> fs_f =
+      nav::error_dynamics_blocks<N>(nav::DynamicsAverages{}, beliefs.config.imu, beliefs.config.gravity_gradient, Lf).fs;
+
+  VectorXd mean0;
+  std::vector<Source> sources = build_sources(s, n, C_e_n0, beliefs.fuse_velocity, mean0);
+  CovarianceResult res;
+  res.state_size = N;
+  if (opt.budget)
+    for (const Source& x : sources) res.sources.push_back(x.name);
+  JointPropagation joint(n, std::move(sources), opt.budget, mean0);
+
+  // The quantities the trial records, and their rows.
+  std::vector<QuantityMap> maps;
+  auto a_index = [](int filter_index) { return kApplied + filter_index - 9; };
+  for (const ErrorGroupInfo& g : kErrorGroups) {
+    if (!recorded(g.group, Lf)) continue;
+    QuantityMap q;
+    q.group = g.group;
+    q.dim = g.dim;
+    auto sensor = [&](int f, int t, int f2 = -1, int t2 = -1) {
+      for (int i = 0; i < g.dim; ++i) {
+        Terms r{{a_index(f + i), 1.0}, {t + i, -1.0}};
+        if (f2 >= 0) r.push_back({a_index(f2 + i), 1.0});
+        if (t2 >= 0) r.push_back({t2 + i, -1.0});
+        q.body_rows.push_back(r);
+        q.filter_index.push_back({f + i, f2 >= 0 ? f2 + i : -1});
+      }
+    };
+    switch (g.group) {
+      case ErrorGroup::position_ned: q.ned = true; q.nav_block = nav::ix::pos; break;
+      case ErrorGroup::velocity_ned: q.ned = true; q.nav_block = nav::ix::vel; break;
+      case ErrorGroup::attitude_ned: q.ned = true; q.nav_block = nav::ix::att; break;
+      case ErrorGroup::accel_bias: sensor(nav::ix::ba, nav::ix::ba, Lf.gma, kTruth.gma); break;
+      case ErrorGroup::gyro_bias: sensor(nav::ix::bg, nav::ix::bg, Lf.gmg, kTruth.gmg); break;
+      case ErrorGroup::accel_scale_factor: sensor(Lf.sa, kTruth.sa); break;
+      case ErrorGroup::gyro_scale_factor: sensor(Lf.sg, kTruth.sg); break;
+      case ErrorGroup::accel_cross_coupling: sensor(Lf.ma, kTruth.ma); break;
+      case ErrorGroup::gyro_cross_coupling: sensor(Lf.mg, kTruth.mg); break;
+      case ErrorGroup::gyro_g_sensitivity: sensor(Lf.gg, kTruth.gg); break;
+    }
+    // (without Gauss-Markov filter states, the bias rows still subtract the truth's Gauss-Markov part)
+    if ((g.group == ErrorGroup::accel_bias && Lf.gma < 0) || (g.group == ErrorGroup::gyro_bias && Lf.gmg < 0)) {
+      const int t2 = g.group == ErrorGroup::accel_bias ? kTruth.gma : kTruth.gmg;
+      for (int i = 0; i < 3; ++i) q.body_rows[static_cast<std::size_t>(i)].push_back({t2 + i, -1.0});
+    }
+    maps.push_back(q);
+  }
+  const std::int64_t steps = s.imu_steps();
+  const std::int64_t out_every = s.steps_per_output();
+  const std::int64_t gnss_every = s.gnss.enabled ? s.steps_per_gnss() : 0;
+  const int epochs = static_cast<int>(steps / out_every) + 1;
+  for (const QuantityMap& q : maps) {
+    CovarianceQuantity c;
+    c.group = q.group;
+    c.true_sigma = c.filter_sigma = c.mean = MatrixXd::Zero(epochs, q.dim);
+    c.budget.assign(joint.source_count(), MatrixXd::Zero(epochs, q.dim));
+    res.quantities.push_back(std::move(c));
+  }
+  for (auto& e : res.expected_nees) e = VectorXd::Zero(epochs);
+
+  nav::DynamicsAccumulator<kTruthStates> acc;
+  acc.reset();
+  Transition Phi;
+  Phi.B = MatrixXd::Zero(9, n - 9);
+  Phi.d = VectorXd::Ones(n - 9);
+  Phi.fs = VectorXd::Zero(n - 9);
+  MatrixXd Fns = MatrixXd::Zero(9, n - 9);
+  auto flush = [&] {
+    if (acc.steps() == 0) return;
+    const double T = acc.time();
+    const nav::NavState& ins = filter.ins();
+    const nav::DynamicsAverages avg = acc.mean(ins.r_eb_e, Matrix3d::Identity(), Matrix3d::Identity());
+    const nav::ErrorDynamicsBlocks<kTruthStates> Ft =
+        nav::error_dynamics_blocks<kTruthStates>(avg, truth_model, nav::GravityGradient::full, kTruth);
+    Phi.A = nav::structured_transition<kTruthStates>(Ft, T, method).nn;
+    // F of y: truth sensor columns, no c columns, minus the truth's column of each applied state.
+    Fns.leftCols(kTruthStates - 9) = Ft.Fns;
+    for (int j = 0; j < S_f; ++j) Fns.col(kApplied - 9 + j) = -Ft.Fns.col(to_truth[static_cast<std::size_t>(j)] - 9);
+    Phi.fs.head(kTruthStates - 9) = Ft.fs;
+    Phi.fs.segment<3>(kCorr - 9).setConstant(tau_c > 0.0 ? -1.0 / tau_c : 0.0);
+    Phi.fs.tail(S_f) = fs_f;
+    Phi.B = T * Fns;
+    if (method == nav::Discretization::trapezoidal) {  // + (F T)^2 / 2: Fnn Fns + Fns diag(fs)
+      MatrixXd G = Ft.Fnn * Fns;
+      G.noalias() += Fns * Phi.fs.asDiagonal();
+      Phi.B += (0.5 * T * T) * G;
+    }
+    for (Eigen::Index i = 0; i < Phi.fs.size(); ++i) Phi.d(i) = Phi.fs(i) == 0.0 ? 1.0 : std::exp(Phi.fs(i) * T);
+    Phi.dd = Phi.d * Phi.d.transpose();
+    joint.predict(Phi, ins.C_b_e, T, method);
+    acc.reset();
+  };
+
+  MatrixXd GK, Hy;
+  auto update = [&](std::int64_t k) {
+    const nav::NavState T = truth.state(k);
+    const Vector3d w = truth.w_ib_b[static_cast<std::size_t>(k)];
+    const Vector3d r = sim::antenna_position(T, s.gnss.lever_arm_b);
+    const Vector3d v = sim::antenna_velocity(T, w, s.gnss.lever_arm_b);
+    filter.flush_covariance();
+    flush();
+    // The receiver's NED noise, resolved where the filter resolves its R (its
+    // own position, on the reference trajectory): the receiver resolves it at
+    // the antenna, |l| / R_earth ~ 2e-7 rad away, which a matched filter's
+    // covariance would otherwise see at 1e-7.
+    const nav::Geodetic ga = nav::ecef_to_geodetic(filter.solution().r_eb_e);
+    const Matrix3d C_n_e = nav::C_e_n(ga.latitude, ga.longitude).transpose();  // NED -> ECEF
+    (void)fuse_gnss_fix<N>(filter, beliefs, r, v);
+    const int m = filter.last_update_dim();
+    // The truth's measurement matrix on the 48-state layout, at the filter's INS.
+    const nav::NavState& ins = filter.ins();
+    const std::int64_t last = k > 0 ? k - 1 : 0;
+    const Vector3d f = truth.dv_ib_b[static_cast<std::size_t>(last)] / dt;
+    Eigen::Matrix<double, 6, kTruthStates> H48 = Eigen::Matrix<double, 6, kTruthStates>::Zero();
+    if (m == 6)
+      H48 = nav::position_velocity_measurement<kTruthStates>(ins, filter.corrected_angular_rate(), f,
+                                                             Matrix3d::Identity(), s.gnss.lever_arm_b, r, v,
+                                                             Eigen::Matrix<double, 6, 6>::Identity(), kTruth)
+                .H;
+    else
+      H48.topRows<3>() =
+          nav::position_measurement<kTruthStates>(ins, s.gnss.lever_arm_b, r, Matrix3d::Identity()).H;
+    Hy = MatrixXd::Zero(m, n);
+    Hy.leftCols(kTruthStates) = H48.topRows(m);
+    Hy.block(0, kCorr, 3, 3) = C_n_e;
+    for (int j = 0; j < S_f; ++j) Hy.col(kApplied + j) = -H48.topRows(m).col(to_truth[static_cast<std::size_t>(j)]);
+    const Eigen::Matrix<double, N, 6>& K = filter.last_gain();
+    GK = MatrixXd::Zero(n, m);
+    GK.topRows(9) = -K.template topRows<9>().leftCols(m);
+    GK.bottomRows(S_f) = K.template bottomRows<S_f>().leftCols(m);
+    joint.update(GK, Hy, C_n_e);
+    ++res.updates;
+  };
+
+  auto record = [&](std::int64_t k, int e) {
+    filter.flush_covariance();
+    flush();
+    res.time.push_back(static_cast<double>(k) * dt);
+    const nav::NavState T = truth.state(k);
+    const nav::Geodetic gt = nav::ecef_to_geodetic(T.r_eb_e);
+    const Matrix3d C_n_e = nav::C_e_n(gt.latitude, gt.longitude);  // ECEF -> NED, as the trial
+    const auto& P = filter.P();
+    const MatrixXd& Y = joint.total();
+    const VectorXd& mu = joint.mean();
+    for (std::size_t qi = 0; qi < maps.size(); ++qi) {
+      const QuantityMap& q = maps[qi];
+      CovarianceQuantity& out = res.quantities[qi];
+      for (int i = 0; i < q.dim; ++i) {
+        Terms o;
+        double pf = 0.0;
+        if (q.ned) {
+          for (int j = 0; j < 3; ++j) o.push_back({q.nav_block + j, C_n_e(i, j)});
+          pf = (C_n_e * P.template block<3, 3>(q.nav_block, q.nav_block) * C_n_e.transpose())(i, i);
+        } else {
+          o = q.body_rows[static_cast<std::size_t>(i)];
+          const auto [a, b] = q.filter_index[static_cast<std::size_t>(i)];
+          pf = P(a, a);
+          if (b >= 0) pf += P(b, b) + 2.0 * P(a, b);
+        }
+        out.filter_sigma(e, i) = std::sqrt(std::max(pf, 0.0));
+        out.true_sigma(e, i) = std::sqrt(std::max(JointPropagation::quadratic(Y, o), 0.0));
+        double m = 0.0;
+        for (const auto& [j, c] : o) m += c * mu(j);
+        out.mean(e, i) = m;
+        for (std::size_t si = 0; si < joint.source_count(); ++si) out.budget[si](e, i) = joint.source_variance(si, o);
+      }
+    }
+    // Expected NEES of each navigation block: trace(P_f^-1 (Y + mu mu^T)), frame-invariant (ECEF).
+    const int blocks[3] = {nav::ix::pos, nav::ix::vel, nav::ix::att};
+    for (int b = 0; b < 3; ++b) {
+      const int i0 = blocks[b];
+      const Matrix3d E = Y.block<3, 3>(i0, i0) + mu.segment<3>(i0) * mu.segment<3>(i0).transpose();
+      const Matrix3d Pf = P.template block<3, 3>(i0, i0);
+      res.expected_nees[static_cast<std::size_t>(b)](e) = Pf.llt().solve(E).trace();
+    }
+  };
+
+  int epoch = 0;
+  std::int64_t next_gnss = gnss_every, next_out = 0;
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    if (stop && k % 256 == 0 && stop->load(std::memory_order_relaxed)) {
+      res.interrupted = true;
+      return res;
+    }
+    const double t = static_cast<double>(k) * dt;
+    const bool output_epoch = k == next_out;
+    if (output_epoch) next_out += out_every;
+    const bool gnss_epoch = gnss_every > 0 && k == next_gnss;
+    if (gnss_epoch) next_gnss += gnss_every;
+    if (gnss_epoch && !s.gnss.in_outage(t)) update(k);
+    if (output_epoch && epoch < epochs) record(k, epoch++);
+    if (k == steps) break;
+    const Matrix3d C_old = filter.ins().C_b_e;
+    const nav::ImuIncrement inc = truth.increment(k);
+    filter.propagate(inc, dt);
+    acc.add(C_old, filter.ins().C_b_e, inc.dv_ib_b / dt, inc.dtheta_ib_b / dt, dt);
+    if (acc.steps() >= beliefs.config.covariance_interval) flush();
+  }
+  return res;
+}
+
+}  // namespace
+
+CovarianceResult covariance_analysis(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& o,
+                                     const std::atomic<bool>* stop) {
+  check_covariance_scenario(s);
+  switch (nav::state_layout(s.filter.options).size) {
+#define NAVMC_COVARIANCE_CASE(N) \
+  case N:                        \
+    return analyse<N>(s, truth, o, stop);
+    NAVMC_FOR_EACH_STATE_SIZE(NAVMC_COVARIANCE_CASE)
+#undef NAVMC_COVARIANCE_CASE
+    default:
+      throw std::logic_error("covariance_analysis: no filter of " +
+                             std::to_string(nav::state_layout(s.filter.options).size) + " states");
+  }
+}
+
+}  // namespace navmc::engine
