@@ -22,6 +22,7 @@
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "nav/core/cpu.hpp"
+#include "engine/covariance.hpp"
 #include "navmc/version.hpp"
 #include "sim/trajectory/truth.hpp"
 
@@ -278,6 +279,64 @@ int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std:
 
 }  // namespace
 
+// --covariance: the cost of one covariance analysis against the scenario's
+// Monte Carlo, all on one thread (best of --repeats each).
+int covariance_mode(const BenchCommand& c, const std::string& scenario, const std::string& date,
+                    const std::string& machine, long cores) {
+  const Scenario s = load_scenario(scenario, c.set);
+  engine::check_covariance_scenario(s);
+  const sim::Truth truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+  std::ofstream csv;
+  if (!open_csv(fs::path(c.output), csv)) return kExitBadInput;
+  auto best_of = [&](auto&& f) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < c.repeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      f();
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+  };
+  std::size_t sources = 0;
+  const double cov = best_of([&] { (void)engine::covariance_analysis(s, truth, {false}, &stop_flag()); });
+  const double bud = best_of([&] { sources = engine::covariance_analysis(s, truth, {true}, &stop_flag()).sources.size(); });
+  double mc = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < c.repeats; ++r) {
+    RunOptions opt;
+    opt.threads = 1;
+    opt.quiet = true;
+    opt.trial_count = c.trials_per_thread;
+    opt.stop = &stop_flag();
+    const RunResult res = run_monte_carlo(s, truth, opt);
+    if (!res.complete) return kExitInterrupted;
+    mc = std::min(mc, res.seconds);
+  }
+  const double mc1000 = mc * 1000.0 / c.trials_per_thread;
+  const int N = nav::state_layout(s.filter.options).size;
+  std::printf("navmc bench --covariance  (navmc %s, %s)\n", navmc::version, date.c_str());
+  std::printf("  machine: %s, %ld cores online; build %s; one thread\n", machine.c_str(), cores, build_flavour().c_str());
+  std::printf("  scenario: %s (%s), %d-state filter, %.0f s at %.0f Hz, %zu error sources\n", s.name.c_str(),
+              scenario.c_str(), N, s.duration, s.imu.rate_hz, sources);
+  std::printf("  %-44s %10s %12s\n", "", "seconds", "of 1000 MC");
+  std::printf("  %-44s %10.3f %12s\n", ("Monte Carlo, 1000 trials (from " + std::to_string(c.trials_per_thread) + ")").c_str(),
+              mc1000, "1");
+  std::printf("  %-44s %10.3f %12s\n", "covariance analysis (true + filter covariance)", cov,
+              ("1/" + fmt("%.0f", mc1000 / cov)).c_str());
+  std::printf("  %-44s %10.3f %12s\n", "covariance analysis with the budget", bud,
+              ("1/" + fmt("%.0f", mc1000 / bud)).c_str());
+  csv << "date,machine,cores,scenario,metric,states,value,unit\n";
+  auto row = [&](const char* metric, double v, const char* unit) {
+    csv << '"' << date << "\",\"" << machine << "\"," << cores << ',' << s.name << ',' << metric << ',' << N << ','
+        << fmt("%.6g", v) << ',' << unit << '\n';
+  };
+  row("monte_carlo_1000_trials_s", mc1000, "s");
+  row("covariance_s", cov, "s");
+  row("budget_s", bud, "s");
+  row("covariance_fraction_of_monte_carlo", cov / mc1000, "1");
+  row("budget_fraction_of_monte_carlo", bud / mc1000, "1");
+  return kExitOk;
+}
+
 int cmd_bench(const BenchCommand& c) {
   const std::string scenario =
       c.scenario.empty() ? std::string(NAVMC_DEFAULT_SCENARIO_DIR) + "/default.yaml" : c.scenario;
@@ -293,6 +352,14 @@ int cmd_bench(const BenchCommand& c) {
   }
   const std::string date = utc_now(), machine = cpu_model();
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (c.covariance) {
+    try {
+      return covariance_mode(c, scenario, date, machine, cores);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "navmc: error: %s\n", e.what());
+      return kExitBadInput;
+    }
+  }
   if (c.accuracy) {
     try {
       return accuracy_mode(c, scenario, date, machine, cores);

@@ -28,6 +28,11 @@ struct BenchCommand {
   // `intervals` against covariance_interval = 1 (the exact path), same trials.
   bool accuracy = false;
   long accuracy_trials = 0;               // 0: the scenario's trials
+  // Covariance mode (instead of timing trial-epochs): one covariance analysis
+  // (navmc budget without and with the per-source budget) against the
+  // scenario's Monte Carlo on one thread, extrapolated to 1000 trials from
+  // --trials trials (issue 18's speed targets: 1/50 and 1/10 of it).
+  bool covariance = false;
 };
 
 int cmd_bench(const BenchCommand& c);

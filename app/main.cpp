@@ -77,6 +77,8 @@ int navmc_main(int argc, char** argv) {
   sweep_cmd->add_option("--zip", sweep.zip, "key.path=v1,v2,...: keys varied together (equal lengths)")
       ->allow_extra_args(false);
   sweep_cmd->add_option("--set", sweep.set, "Override a scenario key: key.path=value")->allow_extra_args(false);
+  sweep_cmd->add_option("--method", sweep.method,
+                        "monte_carlo (trials) or covariance (one covariance analysis per point; default: the sweep block's, else monte_carlo)");
   sweep_cmd->add_option("--target", sweep.target, "metric=value: mark the cheapest point meeting it")
       ->allow_extra_args(false);
   sweep_cmd->add_option("--trials", sweep_trials, "Trials per point (overrides `trials`)");
@@ -121,12 +123,15 @@ int navmc_main(int argc, char** argv) {
   bench_cmd->add_flag("--no-rss", bench.no_rss, "Skip the memory runs");
   bench_cmd->add_flag("--accuracy", bench.accuracy,
                       "Instead of timing: ensemble sigma, RMS and ANEES of each --interval (default 10 20 50 100) vs 1");
+  bench_cmd->add_flag("--covariance", bench.covariance,
+                      "Instead of timing: one covariance analysis (navmc budget) against 1000 Monte-Carlo trials, one thread");
   bench_cmd->add_option("--accuracy-trials", bench.accuracy_trials, "Trials of the accuracy runs (default: the scenario's)");
   bench_cmd->add_option("--set", bench.set, "Override a scenario key for every run: key.path=value");
   bench_cmd->footer(
       "Examples:\n  navmc bench\n  navmc bench --states biases --interval 1 10 20 --no-rss\n"
       "  navmc bench scenarios/aircraft.yaml -o results/bench-aircraft.csv\n"
-      "  navmc bench --accuracy --interval 10 20 -o results/bench-accuracy.csv");
+      "  navmc bench --accuracy --interval 10 20 -o results/bench-accuracy.csv\n"
+      "  navmc bench --covariance --trials 50 -o results/bench-covariance.csv");
 
   try {
     app.parse(argc, argv);

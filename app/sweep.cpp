@@ -20,6 +20,7 @@
 // differences between points come from the parameter, not from the noise.
 #include "app/sweep.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,11 +30,13 @@
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
 #include "analysis/io/temp_file.hpp"
+#include "app/budget.hpp"
 #include "app/commands.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "app/sweep_definition.hpp"
 #include "app/sweep_table.hpp"
+#include "engine/covariance.hpp"
 #include "navmc/version.hpp"
 #include "sim/trajectory/trajectory.hpp"
 #include "sim/trajectory/truth.hpp"
@@ -198,7 +201,7 @@ Plan make_plan(const SweepCommand& c) {
         break;
       }
   }
-  P.def = combine_sweep(block, c.vary, c.zip, c.target);
+  P.def = combine_sweep(block, c.vary, c.zip, c.target, c.method);
   P.base_yaml = to_yaml(*P.base);
   const std::size_t n = P.def.point_count();
   P.width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
@@ -229,6 +232,14 @@ int cmd_sweep(const SweepCommand& c) {
     for (std::size_t p = 0; p < n; ++p) {
       const Scenario s = point_scenario(P, p);
       if (p == 0) P.name = s.name;
+      if (P.def.method == SweepMethod::covariance) {
+        try {
+          engine::check_covariance_scenario(s);
+        } catch (const std::invalid_argument& e) {
+          throw ConfigError("sweep point " + std::to_string(p) + " (" + point_text(P.def.assignment(p)) + "): " +
+                            c.scenario + ": " + e.what());
+        }
+      }
       outages = std::max(outages, s.gnss.outages.size());
       const std::string key = truth_key(s);
       if (key != truth_of) {
@@ -346,6 +357,14 @@ int cmd_sweep(const SweepCommand& c) {
       {
         h5::File f = h5::File::open_read_write(tmp);
         h5::Group g = f.root().create_group(point_group(P, p));
+        if (P.def.method == SweepMethod::covariance) {
+          // One covariance analysis (the budget layout, README "Covariance analysis").
+          const auto t0 = std::chrono::steady_clock::now();
+          const engine::CovarianceResult cr = engine::covariance_analysis(s, *truth, {}, &stop_flag());
+          if (cr.interrupted) return interrupted(p, true);
+          write_budget_file(g, s, cr);
+          r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        } else {
         RunOptions opt;
         opt.threads = c.threads;
         opt.quiet = c.quiet;
@@ -368,6 +387,7 @@ int cmd_sweep(const SweepCommand& c) {
         meta.complete = r.complete;
         for (const auto& o : s.gnss.outages) meta.outages.push_back({o.start, o.start + o.duration});
         h5::write_run(g, *r.stats, r.summary, meta);
+        }
         std::vector<std::string> keys, values, labels;
         for (const auto& a : assignment) {
           keys.push_back(a.path);
@@ -390,9 +410,10 @@ int cmd_sweep(const SweepCommand& c) {
           h5::File f = h5::File::open_read(P.partial);
           return read_point_metrics(f.root().open_group(point_group(P, p)));
         }();
-        std::fprintf(stderr, "point %zu [%zu/%zu] %s: final horizontal %.4g m, max outage horizontal %.4g m (%.1f s)\n",
+        std::fprintf(stderr, "point %zu [%zu/%zu] %s: final horizontal %.4g m, max outage horizontal %.4g m%s%s (%.1f s)\n",
                      p, p + 1, n, point_text(assignment).c_str(), m.final_horizontal_error,
-                     m.max_outage_horizontal_error, r.seconds);
+                     m.max_outage_horizontal_error, m.dominant_source.empty() ? "" : ", dominant ",
+                     m.dominant_source.c_str(), r.seconds);
       }
     }
 

@@ -18,6 +18,7 @@ struct SweepCommand {
   std::vector<std::string> zip;        // key.path=v1,v2,... varied together (same length)
   std::vector<std::string> set;        // key.path=value overrides
   std::vector<std::string> target;     // metric=value, e.g. max_outage_horizontal_error=10m
+  std::string method;                  // monte_carlo | covariance ("" : the sweep block's, else monte_carlo)
   std::optional<std::int64_t> trials;
   std::optional<std::uint64_t> seed;
   int threads = 0;

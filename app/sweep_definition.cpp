@@ -183,6 +183,8 @@ std::string SweepDefinition::canonical() const {
   }
   map->entries.emplace_back("points", scalar(std::to_string(point_count())));
   map->entries.emplace_back("axes", axes_t);
+  // (only when not the default, so that the monte_carlo sweeps written before keep their text)
+  if (method == SweepMethod::covariance) map->entries.emplace_back("method", scalar("covariance"));
   return to_yaml(*map);
 }
 
@@ -339,7 +341,12 @@ SweepTarget parse_target_option(const std::string& option) {
 SweepDefinition parse_sweep_block(const Node& sweep) {
   SweepDefinition d;
   sweep.expect_map();
-  sweep.check_keys({"vary", "zip", "target"});
+  sweep.check_keys({"vary", "zip", "target", "method"});
+  if (auto m = sweep.get("method")) {
+    const auto w = sweep_method_from(m->string());
+    if (!w) m->fail("sweep.method must be monte_carlo or covariance (got '" + m->string() + "')");
+    d.method = *w;
+  }
   if (auto v = sweep.get("vary"))
     for (SweepKey& k : keys_from_map(*v)) d.axes.push_back(SweepAxis{{std::move(k)}});
   if (auto z = sweep.get("zip")) {
@@ -380,9 +387,22 @@ SweepDefinition parse_sweep_block(const Node& sweep) {
   return d;
 }
 
+std::optional<SweepMethod> sweep_method_from(std::string_view word) {
+  if (word == "monte_carlo") return SweepMethod::monte_carlo;
+  if (word == "covariance") return SweepMethod::covariance;
+  return std::nullopt;
+}
+
 SweepDefinition combine_sweep(const std::optional<SweepDefinition>& block, const std::vector<std::string>& vary,
-                              const std::vector<std::string>& zip, const std::vector<std::string>& target) {
+                              const std::vector<std::string>& zip, const std::vector<std::string>& target,
+                              const std::string& method) {
   SweepDefinition d;
+  if (block) d.method = block->method;
+  if (!method.empty()) {
+    const auto w = sweep_method_from(method);
+    if (!w) throw ConfigError("--method must be monte_carlo or covariance (got '" + method + "')");
+    d.method = *w;
+  }
   if (!vary.empty() || !zip.empty()) {
     for (const auto& v : vary) d.axes.push_back(SweepAxis{{parse_key_option(v, "--vary")}});
     if (!zip.empty()) {

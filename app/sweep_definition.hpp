@@ -57,9 +57,16 @@ struct SweepAssignment {
   Origin origin;
 };
 
+/// How each point is evaluated (`sweep.method`, --method).
+enum class SweepMethod {
+  monte_carlo,  ///< the scenario's trials (navmc run), the default
+  covariance,   ///< one covariance analysis (navmc budget): no trials, the dominant source per point
+};
+
 struct SweepDefinition {
   std::vector<SweepAxis> axes;
   std::vector<SweepTarget> targets;
+  SweepMethod method = SweepMethod::monte_carlo;
 
   [[nodiscard]] std::size_t point_count() const;
   /// All varied key paths, axis by axis.
@@ -98,14 +105,20 @@ SweepTarget parse_target_option(const std::string& option);
 ///     vary:   {key.path: [v1, v2, ...] | "lo .. hi, N log points", ...}   # Cartesian product
 ///     zip:    {key.path: [...], key.path: [...]}  # or a list of such maps: keys varied together
 ///     target: {metric: value, ...}
+///     method: monte_carlo | covariance
 SweepDefinition parse_sweep_block(const Node& sweep);
+
+/// "monte_carlo" / "covariance" (nullopt for anything else).
+std::optional<SweepMethod> sweep_method_from(std::string_view word);
 
 /// The sweep to run: the block's axes unless the command line gives --vary/--zip (then those
 /// alone: all --zip keys form one axis, after the --vary axes); the block's targets unless
 /// --target is given. Checks: at least one axis, no key twice, no key inside `sweep`,
 /// zipped keys of equal length, at least one value per key.
+/// `method` (--method, "" : the block's or monte_carlo) overrides the block's.
 SweepDefinition combine_sweep(const std::optional<SweepDefinition>& block, const std::vector<std::string>& vary,
-                              const std::vector<std::string>& zip, const std::vector<std::string>& target);
+                              const std::vector<std::string>& zip, const std::vector<std::string>& target,
+                              const std::string& method = "");
 
 /// Splits "a, [b, c], {d: e}" at top-level commas (trimmed). Exposed for tests.
 std::vector<std::string> split_top_level(std::string_view text);

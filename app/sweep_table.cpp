@@ -125,7 +125,65 @@ std::string point_label(const SweepTable& t, std::int64_t p) {
 
 }  // namespace
 
+namespace {
+
+// The metrics of a covariance point (the budget layout): the ensemble RMS a
+// Monte-Carlo run would estimate, sqrt(sigma^2 + mean^2) per component.
+PointMetrics read_budget_metrics(const h5::Group& point) {
+  PointMetrics m;
+  m.diverged_trials = 0;
+  const h5::Array time = point.read("time");
+  const h5::Array sd = point.read("covariance/position_ned/true");
+  const h5::Array mu = point.read("covariance/position_ned/mean");
+  const std::size_t K = time.size();
+  auto ms = [&](std::size_t k, std::size_t c) { return sd(k, c) * sd(k, c) + mu(k, c) * mu(k, c); };
+  auto horizontal = [&](std::size_t k) { return std::sqrt(ms(k, 0) + ms(k, 1)); };
+  m.final_horizontal_error = horizontal(K - 1);
+  m.final_vertical_error = std::sqrt(ms(K - 1, 2));
+  double h = 0.0, v = 0.0;
+  for (std::size_t k = 0; k < K; ++k) {
+    h += ms(k, 0) + ms(k, 1);
+    v += ms(k, 2);
+  }
+  m.rms_horizontal_error = std::sqrt(h / static_cast<double>(K));
+  m.rms_vertical_error = std::sqrt(v / static_cast<double>(K));
+  const h5::Array outages = point.read("outages");
+  const std::size_t n_out = outages.shape.empty() ? 0 : outages.shape[0];
+  for (std::size_t i = 0; i < n_out; ++i) {
+    double e = kNaN;
+    for (std::size_t k = K; k-- > 0;)
+      if (time(k) < outages(i, 1)) {
+        if (time(k) >= outages(i, 0)) e = horizontal(k);
+        break;
+      }
+    m.outage_horizontal_error.push_back(e);
+    if (!std::isnan(e) && !(e <= m.max_outage_horizontal_error)) m.max_outage_horizontal_error = e;
+  }
+  // The dominant source: at the epoch of max_outage_horizontal_error (the
+  // final epoch without an outage), the largest share of the true horizontal variance.
+  std::size_t at = K - 1;
+  for (std::size_t k = 0; k < K && !std::isnan(m.max_outage_horizontal_error); ++k)
+    if (horizontal(k) == m.max_outage_horizontal_error) at = k;
+  if (point.exists("budget/position_ned")) {
+    const h5::Group b = point.open_group("budget/position_ned");
+    double best = -1.0, total = sd(at, 0) * sd(at, 0) + sd(at, 1) * sd(at, 1);
+    for (const std::string& src : b.attr_strings("sources")) {
+      const h5::Array a = b.read(src);
+      const double v = a(at, 0) + a(at, 1);
+      if (v > best) {
+        best = v;
+        m.dominant_source = src;
+        m.dominant_source_share = total > 0.0 ? v / total : kNaN;
+      }
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
 PointMetrics read_point_metrics(const h5::Group& point) {
+  if (point.exists("covariance")) return read_budget_metrics(point);
   PointMetrics m;
   const h5::Group s = point.open_group("summary");
   m.final_horizontal_error = s.attr_double("final_horizontal_rms");
@@ -240,6 +298,14 @@ SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetric
   div.type = SweepColumn::Type::integer;
   for (const auto& m : metrics) div.integer.push_back(m.diverged_trials);
   t.columns.push_back(div);
+  if (std::any_of(metrics.begin(), metrics.end(), [](const PointMetrics& m) { return !m.dominant_source.empty(); })) {
+    SweepColumn dom;
+    dom.name = "dominant_source";
+    dom.type = SweepColumn::Type::text;
+    for (const auto& m : metrics) dom.text.push_back(m.dominant_source);
+    t.columns.push_back(dom);
+    col("dominant_source_share", "1", &PointMetrics::dominant_source_share);
+  }
 
   // Targets.
   if (def.targets.empty()) return t;

@@ -18,6 +18,13 @@
 //   nis_share                    [1] the same for the average NIS
 //   mean_nis                     [1] average NIS over all updates and trials (dof: consistency/nis@dof)
 //   diverged_trials              [1] trials excluded as diverged
+//   dominant_source              (text) sweep.method covariance: the error source with the largest
+//                                share of the true horizontal variance at the epoch of
+//                                max_outage_horizontal_error (the final epoch without an outage)
+//   dominant_source_share        [1] that share
+// A covariance point (sweep.method: covariance, the budget layout) has the errors from
+// its true covariance and mean: RMS = sqrt(sigma^2 + mean^2); cep95, the NEES and NIS
+// shares and mean_nis are NaN (no trials), diverged_trials 0.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +48,8 @@ struct PointMetrics {
   double nees_position_share = nan, nees_velocity_share = nan, nees_attitude_share = nan, nees_share = nan;
   double nis_share = nan, mean_nis = nan;
   std::int64_t diverged_trials = 0;
+  std::string dominant_source;  // covariance points only
+  double dominant_source_share = nan;
 };
 
 /// Reads a point's metrics. @throws analysis::h5::Error if the group is not a run.

@@ -67,6 +67,9 @@ set_tests_properties(check_gate PROPERTIES TIMEOUT 300)
 add_test(NAME honest_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/honest_models.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/honest)
 set_tests_properties(honest_models PROPERTIES TIMEOUT 900)
+# navmc budget and the covariance sweep from the command line (issue 18).
+add_test(NAME budget_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/budget_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(budget_cli PROPERTIES TIMEOUT 300)
 add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenarios.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/bad)
 set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)
