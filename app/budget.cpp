@@ -91,6 +91,7 @@ void print_budget_summary(const engine::Scenario& s, const CovarianceResult& r, 
   }
   if (const CovarianceQuantity* a = r.find(ErrorGroup::attitude_ned)) {
     constexpr double deg = 180.0 / 3.14159265358979323846;
+    print_line(r, *a, "tilt, final", K, {0, 1}, deg, "deg");
     print_line(r, *a, "heading, final", K, {2}, deg, "deg");
   }
   std::printf("  (true/filter above 1: the filter is overconfident; shares are of the true variance)\n");
