@@ -2,6 +2,7 @@
 // resumable sweep file, and the physics of the IMU-grade trade study.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -323,6 +324,45 @@ TEST(SweepFile, ResumedSweepEqualsUninterruptedOne) {
     EXPECT_EQ(b.root().open_group("sweep").attr_strings("targets"),
               std::vector<std::string>{"max_outage_horizontal_error <= 50 m"});
   }
+  if (!HasFailure()) remove_scratch(dir);
+}
+
+TEST(SweepFile, CovarianceSweepResumesAndNamesTheDominantSource) {
+  // sweep.method covariance: each point one covariance analysis (the budget
+  // layout); an interrupted sweep resumes to the same file, and a Monte-Carlo
+  // partial cannot be resumed as a covariance sweep (the definition differs).
+  const fs::path dir = scratch("covariance");
+  const fs::path full = dir / "full.h5", part = dir / "part.h5";
+  SweepCommand c = small_sweep(full);
+  c.method = "covariance";
+  ASSERT_EQ(cmd_sweep(c), kExitOk);
+  {
+    h5::File f = h5::File::open_read(full);
+    EXPECT_TRUE(f.root().exists("points/000/budget/position_ned"));
+    EXPECT_TRUE(f.root().exists("points/002/covariance/position_ned/true"));
+    const auto cols = f.root().open_group("sweep/table").attr_strings("columns");
+    EXPECT_NE(std::find(cols.begin(), cols.end(), "dominant_source"), cols.end());
+    EXPECT_NE(std::find(cols.begin(), cols.end(), "dominant_source_share"), cols.end());
+    // Every point has an outage: its error at the outage's end is the largest.
+    const h5::Array m = f.root().read("sweep/table/max_outage_horizontal_error");
+    const h5::Array fin = f.root().read("sweep/table/final_horizontal_error");
+    for (std::size_t p = 0; p < 3; ++p) EXPECT_GT(m(p), fin(p)) << p;
+  }
+  SweepCommand i = small_sweep(part);
+  i.method = "covariance";
+  i.stop_after_points = 1;
+  ASSERT_EQ(cmd_sweep(i), kExitInterrupted);
+  SweepCommand wrong = small_sweep(part);
+  wrong.resume = true;  // monte_carlo: not the definition of the partial
+  EXPECT_EQ(cmd_sweep(wrong), kExitBadInput);
+  i.stop_after_points = -1;
+  i.resume = true;
+  ASSERT_EQ(cmd_sweep(i), kExitOk);
+  {
+    h5::File a = h5::File::open_read(full), b = h5::File::open_read(part);
+    expect_same_tree(a.root(), b.root(), "");
+  }
+  EXPECT_EQ(slurp(dir / "full.csv"), slurp(dir / "part.csv"));
   if (!HasFailure()) remove_scratch(dir);
 }
 
