@@ -10,6 +10,7 @@ add_library(navmc_analysis
   metrics/checks.cpp
   # allan/: overlapping Allan deviation and theoretical curves
   allan/allan.cpp
+  allan/allan_fit.cpp
 )
 add_library(navmc::analysis ALIAS navmc_analysis)
 target_include_directories(navmc_analysis PUBLIC
@@ -27,7 +28,7 @@ install(TARGETS navmc_analysis EXPORT navmcTargets
 install(FILES metrics/checks.hpp metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hpp
   metrics/epoch_statistics.hpp metrics/format.hpp
   DESTINATION include/navmc/analysis/metrics)
-install(FILES allan/allan.hpp DESTINATION include/navmc/analysis/allan)
+install(FILES allan/allan.hpp allan/allan_fit.hpp DESTINATION include/navmc/analysis/allan)
 
 # analysis/io: result files (RAII wrapper over the HDF5 C API, atomic files, the run layout).
 add_library(navmc_analysis_io

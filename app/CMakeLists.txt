@@ -20,6 +20,8 @@ add_library(navmc_cli
   check_report.cpp
   run.cpp
   budget.cpp
+  interop.cpp
+  allan_fit.cpp
   commands.cpp
   sweep.cpp
   sweep_definition.cpp

@@ -197,12 +197,7 @@ int cmd_budget(const BudgetCommand& c) {
       return kExitBadInput;
     }
     sim::Truth truth;
-    try {
-      truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
-    } catch (const sim::TrajectoryError& e) {
-      error_line(c.scenario + ": trajectory: " + e.what());
-      return kExitBadInput;
-    }
+    if (!generate_truth_or_report(s, c.scenario, truth)) return kExitBadInput;
     const auto t0 = std::chrono::steady_clock::now();
     const CovarianceResult r = engine::covariance_analysis(s, truth, {}, &stop_flag());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -211,20 +206,8 @@ int cmd_budget(const BudgetCommand& c) {
       return kExitInterrupted;
     }
     write_budget_file(file->root(), s, r);
-    // The CSV beside it, written to a temporary and renamed, then the HDF5 file.
-    const fs::path tmp = analysis::io::temp_path_for(csv);
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      f << budget_csv(r);
-      f.close();
-      if (!f) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw std::runtime_error(csv.string() + ": cannot write");
-      }
-    }
     file->commit();
-    fs::rename(tmp, csv);
+    write_text_atomically(csv, budget_csv(r));  // the final budget table beside it
     if (!c.quiet) print_budget_summary(s, r, seconds, out, csv);
     return kExitOk;
   } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <sys/wait.h>
@@ -12,6 +13,7 @@
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
+#include "analysis/io/temp_file.hpp"
 #include "analysis/metrics/checks.hpp"
 #include "app/check_report.hpp"
 #include "app/config/checks_config.hpp"
@@ -23,6 +25,7 @@
 #endif
 #include "navmc/version.hpp"
 #include "sim/imu/imu_allan.hpp"
+#include "sim/trajectory/trajectory.hpp"
 #include "sim/trajectory/truth.hpp"
 
 namespace navmc::app {
@@ -85,6 +88,31 @@ fs::path prepare_output(const std::string& requested, const std::string& fallbac
   return out;
 }
 
+void write_text_atomically(const fs::path& target, const std::string& text) {
+  const fs::path tmp = analysis::io::temp_path_for(target);
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    o << text;
+    o.close();
+    if (!o) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(target.string() + ": cannot write");
+    }
+  }
+  fs::rename(tmp, target);
+}
+
+bool generate_truth_or_report(const engine::Scenario& s, const std::string& scenario_file, sim::Truth& truth) {
+  try {
+    truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+    return true;
+  } catch (const sim::TrajectoryError& e) {
+    error_line(scenario_file + ": trajectory: " + e.what());
+    return false;
+  }
+}
+
 void error_line(std::string msg) {
 #ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0's signal handler may have printed this line already
   if (navmc::mpi::stop_already_reported(msg)) return;
@@ -144,12 +172,7 @@ int cmd_run(const RunCommand& c) {
       return kExitBadInput;
     }
     sim::Truth truth;
-    try {
-      truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
-    } catch (const sim::TrajectoryError& e) {
-      error_line(c.scenario + ": trajectory: " + e.what());
-      return kExitBadInput;
-    }
+    if (!generate_truth_or_report(s, c.scenario, truth)) return kExitBadInput;
     RunOptions opt;
     opt.threads = c.threads;
     opt.quiet = c.quiet;
@@ -279,7 +302,6 @@ std::string find_plot_python(std::string& missing) {
   return "";
 }
 
-namespace {
 std::string plot_script() {
   const char* env = std::getenv("NAVMC_PLOT_SCRIPT");
   if (env && *env) return env;
@@ -290,7 +312,6 @@ std::string shell_quote(const std::string& s) {
   for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return q + "'";
 }
-}  // namespace
 
 int cmd_plot(const std::string& result, const std::string& out_dir) {
   if (!fs::exists(result)) {

@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/scenario.hpp"
+#include "sim/trajectory/truth.hpp"
+
 namespace navmc::app {
 
 inline constexpr int kExitOk = 0, kExitCheckFailed = 1, kExitBadInput = 2, kExitRuntime = 3, kExitInterrupted = 130;
@@ -52,6 +55,14 @@ struct BudgetCommand {
 /// directory, or its directory cannot be created.
 std::filesystem::path prepare_output(const std::string& requested, const std::string& fallback, bool force);
 
+/// Writes text to `<target>.tmp.<pid>` and renames it over target (never a
+/// half-written file). Throws std::runtime_error when it cannot.
+void write_text_atomically(const std::filesystem::path& target, const std::string& text);
+
+/// The trajectory's truth at the IMU rate over the scenario's duration, or
+/// false after one error line naming the scenario file (bad input, exit 2).
+bool generate_truth_or_report(const engine::Scenario& s, const std::string& scenario_file, sim::Truth& truth);
+
 /// The flag that SIGINT / SIGTERM set (installed by the CLI).
 std::atomic<bool>& stop_flag();
 void install_signal_handlers();
@@ -61,6 +72,11 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& set);
 int cmd_allan(const AllanCommand& c);
 int cmd_budget(const BudgetCommand& c);
 int cmd_plot(const std::string& result, const std::string& out_dir);
+
+/// analysis/plot/navmc_plot.py of this tree (or $NAVMC_PLOT_SCRIPT), and a
+/// string quoted for /bin/sh.
+std::string plot_script();
+std::string shell_quote(const std::string& s);
 
 /// The Python interpreter that has h5py and matplotlib ("" if none; `missing`
 /// then names the Debian packages to install).

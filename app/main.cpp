@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <string>
 
+#include "app/allan_fit.hpp"
 #include "app/bench.hpp"
 #include "app/commands.hpp"
+#include "app/interop.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "app/sweep.hpp"
@@ -58,13 +60,21 @@ int navmc_main(int argc, char** argv) {
 
   AllanCommand allan;
   auto* allan_cmd = app.add_subcommand("allan", "Simulate the scenario's IMU at rest and write its Allan deviation");
-  allan_cmd->add_option("scenario", allan.scenario, "Scenario YAML file")->required();
+  allan_cmd->add_option("scenario", allan.scenario, "Scenario YAML file (not with --fit)");
+  AllanFitCommand fit;
+  allan_cmd->add_option("--fit", fit.log, "Fit an IMU model to a static log (CSV or whitespace text) instead: writes an imu: YAML block, its HDF5 and plot");
+  allan_cmd->add_option("--columns", fit.columns, "--fit: seven header names or field numbers: time, gyro x y z, accel x y z");
+  allan_cmd->add_option("--gyro-unit", fit.gyro_unit, "--fit: unit of the gyro columns (default rad/s; rad with --increments)");
+  allan_cmd->add_option("--accel-unit", fit.accel_unit, "--fit: unit of the accelerometer columns (default m/s^2; m/s with --increments)");
+  allan_cmd->add_flag("--increments", fit.increments, "--fit: the columns are increments over each interval, not rates");
+  allan_cmd->add_flag("--no-plot", [&fit](std::int64_t) { fit.plot = false; }, "--fit: no plot");
   allan_cmd->add_option("--duration", allan.duration, "Simulated time, with a unit (default 3 h)");
   allan_cmd->add_option("-o,--output", allan.output, "Output HDF5 file (default results/<name>-allan.h5)");
   allan_cmd->add_option("--set", allan.set, "Override a scenario key: key.path=value")->allow_extra_args(false);
   allan_cmd->add_flag("--force", allan.force, "Overwrite an existing output file");
   allan_cmd->add_flag("--quiet", allan.quiet, "No summary on the terminal");
-  allan_cmd->footer("Example:\n  navmc allan scenarios/default.yaml --duration 3h -o allan.h5");
+  allan_cmd->footer("Examples:\n  navmc allan scenarios/default.yaml --duration 3h -o allan.h5\n"
+                    "  navmc allan --fit static.csv --gyro-unit deg/s --accel-unit g -o my-imu.yaml");
 
   SweepCommand sweep;
   std::int64_t sweep_trials = -1, sweep_seed = -1;
@@ -102,6 +112,31 @@ int navmc_main(int argc, char** argv) {
   budget_cmd->add_flag("--quiet", budget.quiet, "No summary on the terminal");
   budget_cmd->footer("Examples:\n  navmc budget scenarios/default.yaml\n"
                      "  navmc budget scenarios/default-15-random-walk.yaml -o results/rw-budget.h5");
+
+  ExportCommand exp;
+  auto* export_cmd = app.add_subcommand("export", "Write one trial's IMU increments, GNSS fixes and truth in KF-GINS or CSV text files");
+  export_cmd->add_option("scenario", exp.scenario, "Scenario YAML file")->required();
+  export_cmd->add_option("--trial", exp.trial, "Trial index (default 0)");
+  export_cmd->add_option("--format", exp.format, "kf-gins (default) or csv");
+  export_cmd->add_option("-o,--output", exp.output, "Output directory (default results/<name>-trial<N>-<format>)");
+  export_cmd->add_option("--set", exp.set, "Override a scenario key: key.path=value")->allow_extra_args(false);
+  export_cmd->add_flag("--force", exp.force, "Overwrite existing files");
+  export_cmd->add_flag("--quiet", exp.quiet, "No summary on the terminal");
+  export_cmd->footer("Example:\n  navmc export scenarios/default.yaml --trial 3 --format kf-gins -o out/trial3");
+
+  ReplayCommand rep;
+  auto* replay_cmd = app.add_subcommand("replay", "Run navmc's filter on recorded IMU and GNSS files (KF-GINS or CSV)");
+  replay_cmd->add_option("--imu", rep.imu, "IMU file: time (end of interval), dtheta xyz [rad], dvel xyz [m/s]")->required();
+  replay_cmd->add_option("--gnss", rep.gnss, "GNSS file: time, lat, lon [deg], h [m], (v NED,) sigma NED")->required();
+  replay_cmd->add_option("--truth", rep.truth, "Truth file: errors, NEES and NIS against it");
+  replay_cmd->add_option("--initial", rep.initial, "YAML with initpos/initvel/initatt (default: the truth's first row)");
+  replay_cmd->add_option("-c,--config", rep.config, "navmc scenario whose filter and filter.model are used")->required();
+  replay_cmd->add_option("-o,--output", rep.output, "Output HDF5 file (default results/<name>-replay.h5)");
+  replay_cmd->add_option("--set", rep.set, "Override a key of the config: key.path=value")->allow_extra_args(false);
+  replay_cmd->add_flag("--force", rep.force, "Overwrite an existing output file");
+  replay_cmd->add_flag("--quiet", rep.quiet, "No summary on the terminal");
+  replay_cmd->footer("Example:\n  navmc replay --imu out/trial3/imu.txt --gnss out/trial3/gnss.txt --truth out/trial3/truth.nav \\\n"
+                     "      --initial out/trial3/kf-gins.yaml -c scenarios/default.yaml -o replay.h5");
 
   std::string plot_file, plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "Write PNG figures of a result, sweep or Allan file");
@@ -147,9 +182,27 @@ int navmc_main(int argc, char** argv) {
   if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
   if (*run_cmd) return cmd_run(run);
   if (*check_cmd) return cmd_check(check_scenario, check_set);
-  if (*allan_cmd) return cmd_allan(allan);
+  if (*allan_cmd) {
+    if (!fit.log.empty()) {
+      if (!allan.scenario.empty()) {
+        error_line("navmc allan: give a scenario or --fit LOG, not both");
+        return kExitBadInput;
+      }
+      fit.output = allan.output;
+      fit.force = allan.force;
+      fit.quiet = allan.quiet;
+      return cmd_allan_fit(fit);
+    }
+    if (allan.scenario.empty()) {
+      error_line("navmc allan: a scenario file (or --fit LOG) is required");
+      return kExitBadInput;
+    }
+    return cmd_allan(allan);
+  }
   if (*plot_cmd) return cmd_plot(plot_file, plot_dir);
   if (*budget_cmd) return cmd_budget(budget);
+  if (*export_cmd) return cmd_export(exp);
+  if (*replay_cmd) return cmd_replay(rep);
   if (*bench_cmd) return cmd_bench(bench);
   if (*sweep_cmd) {
     if (sweep_trials >= 0) sweep.trials = sweep_trials;

@@ -171,19 +171,6 @@ struct TempGuard {
   }
 };
 
-void write_text_atomically(const fs::path& target, const std::string& text) {
-  const fs::path tmp = analysis::io::temp_path_for(target);
-  TempGuard guard{tmp};
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o << text;
-    o.close();
-    if (!o) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, target);
-  guard.path.clear();
-}
-
 Plan make_plan(const SweepCommand& c) {
   Plan P;
   P.scenario_path = c.scenario;

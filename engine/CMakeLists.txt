@@ -8,6 +8,7 @@ add_library(navmc_engine
   trial.cpp
   ensemble.cpp
   covariance.cpp
+  replay.cpp
 )
 # The trial of each state size, one unit each (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_engine trial "engine/trial_impl.hpp"

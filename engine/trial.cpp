@@ -16,6 +16,19 @@ void run_trial_n(const TrialContext& ctx, std::int64_t trial, analysis::TrialRec
                  const std::atomic<bool>* stop);
 }  // namespace detail
 
+nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& truth0, const Eigen::Matrix3d& C_e_n0,
+                               sim::Rng& rng) {
+  auto draw = [&](const Eigen::Vector3d& value, const Eigen::Vector3d& sigma) {
+    return Eigen::Vector3d(value + sigma.cwiseProduct(Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal())));
+  };
+  nav::NavError dx0;
+  dx0.segment<3>(nav::ix::att) = C_e_n0.transpose() * draw(ie.attitude_value, ie.attitude_sigma);
+  dx0.segment<3>(nav::ix::vel) = C_e_n0.transpose() * draw(ie.velocity_value, ie.velocity_sigma);
+  dx0.segment<3>(nav::ix::pos) = C_e_n0.transpose() * draw(ie.position_value, ie.position_sigma);
+  // remove_nav_error(x, -dx) = the state with error +dx relative to x.
+  return nav::remove_nav_error(truth0, -dx0);
+}
+
 TrialContext::TrialContext(const Scenario& s, const sim::Truth& t)
     : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)) {}
 

@@ -11,6 +11,7 @@
 #include "analysis/metrics/ensemble.hpp"
 #include "engine/beliefs.hpp"
 #include "engine/scenario.hpp"
+#include "sim/random/rng.hpp"
 #include "sim/trajectory/truth.hpp"
 
 namespace navmc::engine {
@@ -28,6 +29,12 @@ struct TrialContext {
   FilterBeliefs beliefs;
   analysis::EnsembleLayout layout;
 };
+
+/// A trial's initial INS state: truth0 plus value + sigma n per NED axis
+/// (C_e_n0 at the true initial position), n from `rng` (the trial's
+/// sim::stream::initial_errors stream).
+nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& truth0, const Eigen::Matrix3d& C_e_n0,
+                               sim::Rng& rng);
 
 /// diverged_epoch of a trial that saw the stop flag: the record is incomplete
 /// and the ensemble discards it.

@@ -71,20 +71,6 @@ inline bool epoch_finite(const analysis::TrialRecord& rec, int k) {
   return true;
 }
 
-// The trial's initial INS state: truth plus value + sigma n per NED axis, n from `rng`.
-inline nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& truth0, const Matrix3d& C_e_n0,
-                               sim::Rng& rng) {
-  auto draw = [&](const Vector3d& value, const Vector3d& sigma) {
-    return Vector3d(value + sigma.cwiseProduct(Vector3d(rng.normal(), rng.normal(), rng.normal())));
-  };
-  nav::NavError dx0;
-  dx0.segment<3>(nav::ix::att) = C_e_n0.transpose() * draw(ie.attitude_value, ie.attitude_sigma);
-  dx0.segment<3>(nav::ix::vel) = C_e_n0.transpose() * draw(ie.velocity_value, ie.velocity_sigma);
-  dx0.segment<3>(nav::ix::pos) = C_e_n0.transpose() * draw(ie.position_value, ie.position_sigma);
-  // remove_nav_error(x, -dx) = the state with error +dx relative to x.
-  return nav::remove_nav_error(truth0, -dx0);
-}
-
 // One trial of an N-state filter, in the order of its steps.
 template <int N>
 class Trial {

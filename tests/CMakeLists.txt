@@ -40,6 +40,8 @@ navmc_test(test_analysis
   LIBS navmc::analysis navmc::analysis_io hdf5::hdf5)
 # The user-facing example links navmc::analysis alone: the consistency API needs
 # nothing else from navmc.
+# Allan-deviation fit of a static log (issue 21), with the log reader and the YAML it writes.
+navmc_test(test_allan_fit SOURCES analysis/test_allan_fit.cpp LIBS navmc::cli)
 navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cpp LIBS navmc::analysis)
 
 # ---- engine/: beliefs, trials, the ensemble against theory
@@ -56,6 +58,8 @@ navmc_test(test_config SOURCES app/test_config.cpp LIBS navmc::config)
 navmc_test(test_sensors_config SOURCES app/test_sensors_config.cpp LIBS navmc::config)
 navmc_test(test_trajectory_config SOURCES app/test_trajectory_config.cpp LIBS navmc::config)
 navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::cli)
+# Interop: export then replay, the KF-GINS formats, bad input (issue 21).
+navmc_test(test_interop SOURCES app/test_interop.cpp LIBS navmc::cli)
 navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::cli)
 navmc_test(test_lint SOURCES app/test_lint.cpp LIBS navmc::cli)
 # Consistency gate: parsing and evaluation, then the real binary.
@@ -70,6 +74,9 @@ set_tests_properties(honest_models PROPERTIES TIMEOUT 900)
 # navmc budget and the covariance sweep from the command line (issue 18).
 add_test(NAME budget_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/budget_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(budget_cli PROPERTIES TIMEOUT 300)
+# navmc export and replay from the command line (issue 21).
+add_test(NAME interop_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/interop_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(interop_cli PROPERTIES TIMEOUT 300)
 add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenarios.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/bad)
 set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)

@@ -263,6 +263,14 @@ def plot_allan(f, outdir, title, written):
         adev = np.asarray(sg["adev"][...], dtype=float).reshape(tau.size, -1)
         theory = np.asarray(sg["theory"][...], dtype=float).reshape(tau.size, -1) \
             if "theory" in sg else None
+        # navmc allan --fit: the fitted model and the data's confidence interval
+        fit = np.asarray(sg["fit"][...], dtype=float).reshape(tau.size, -1) \
+            if "fit" in sg else None
+        lower = np.asarray(sg["lower"][...], dtype=float).reshape(tau.size, -1) \
+            if "lower" in sg and "upper" in sg else None
+        upper = np.asarray(sg["upper"][...], dtype=float).reshape(tau.size, -1) \
+            if lower is not None else None
+        confidence = float(f.attrs["confidence"]) if "confidence" in f.attrs else None
         units = attr_str(sg["adev"], "units") or attr_str(sg, "units") or \
             ("rad/s" if sensor == "gyro" else "m/s^2")
         if units == "rad/s":
@@ -276,16 +284,34 @@ def plot_allan(f, outdir, title, written):
         for j in range(adev.shape[1]):
             col = colors[j % 3]
             name = "xyz"[j] if j < 3 else str(j)
-            ax.loglog(tau, adev[:, j] * factor, color=col, lw=1.4, marker="o", ms=3,
-                      label=f"{name} simulated")
+            if fit is None:
+                ax.loglog(tau, adev[:, j] * factor, color=col, lw=1.4, marker="o", ms=3,
+                          label=f"{name} simulated")
+            elif lower is not None:
+                y = adev[:, j] * factor
+                yerr = np.vstack([y - lower[:, j] * factor, upper[:, j] * factor - y])
+                level = f" ({100 * confidence:.0f}% interval)" if confidence else ""
+                ax.errorbar(tau, y, yerr=yerr, color=col, ls="none", marker="o", ms=3,
+                            elinewidth=0.8, capsize=2, label=f"{name} log{level}")
+            else:
+                ax.loglog(tau, adev[:, j] * factor, color=col, ls="none", marker="o", ms=3,
+                          label=f"{name} log")
             if theory is not None:
                 ax.loglog(tau, theory[:, j] * factor, color=col, lw=1.2, ls="--",
                           label=f"{name} theory")
+            if fit is not None:
+                ax.loglog(tau, fit[:, j] * factor, color=col, lw=1.3, label=f"{name} fit")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
         ax.set_xlabel("averaging time τ [s]")
         ax.set_ylabel(f"Allan deviation [{unit}]")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, ncol=2)
-        ax.set_title(f"{title}: {sensor} Allan deviation")
+        heading = f"{title}: {sensor} Allan deviation"
+        if fit is not None:
+            T = float(sg.attrs["correlation_time"]) if "correlation_time" in sg.attrs else 0.0
+            heading += f", fitted model (T = {T:.3g} s)" if T > 0 else ", fitted model"
+        ax.set_title(heading)
         fig.tight_layout()
         save(fig, os.path.join(outdir, f"allan_{sensor}.png"), written)
 
