@@ -114,8 +114,8 @@ bool generate_truth_or_report(const engine::Scenario& s, const std::string& scen
 }
 
 void error_line(std::string msg) {
-#ifdef NAVMC_MPI  // MPI hook (issue 11): rank 0's signal handler may have printed this line already
-  if (navmc::mpi::stop_already_reported(msg)) return;
+#ifdef NAVMC_MPI  // MPI hook (issue 22): a lost rank is reported at once, by the MPI layer
+  if (navmc::mpi::already_reported(msg)) return;
 #endif
   while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
   for (char& ch : msg)
@@ -206,6 +206,13 @@ int cmd_run(const RunCommand& c) {
       std::printf("\nchecks (%s):\n", s.has_checks ? "scenario's checks block" : "default");
       if (!report_checks(results, std::cout)) status = kExitCheckFailed;
       std::cout.flush();
+    }
+    if (!r.ended_by.empty()) {  // e.g. a lost MPI rank: the finished trials are written
+      error_line(r.ended_by);
+      std::fprintf(stderr, "navmc: wrote the statistics of the first %lld of %lld trials%s\n",
+                   static_cast<long long>(r.trials_done), static_cast<long long>(r.trials_requested),
+                   r.complete ? "" : ", marked incomplete");
+      return kExitRuntime;
     }
     if (!r.complete) {
       std::fprintf(stderr, "navmc: interrupted: wrote the statistics of the first %lld trials, marked incomplete\n",

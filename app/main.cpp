@@ -46,6 +46,9 @@ int navmc_main(int argc, char** argv) {
   run_cmd->add_flag("--force", run.force, "Overwrite an existing output file");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
   run_cmd->add_flag("--check", run.check, "Evaluate the scenario's checks (or the default); exit 1 if any fails");
+  std::string rank_timeout;
+  run_cmd->add_option("--rank-timeout", rank_timeout,
+                      "Under mpirun: a rank silent this long is declared lost, e.g. '60 s' (default 60 s)");
   run_cmd->footer(
       "Examples:\n  navmc run scenarios/default.yaml\n"
       "  navmc run scenarios/default.yaml --trials 1000 --seed 7 -o big.h5 --force\n"
@@ -95,6 +98,8 @@ int navmc_main(int argc, char** argv) {
   sweep_cmd->add_option("--seed", sweep_seed, "Random seed (overrides `seed`)");
   sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
   sweep_cmd->add_flag("--resume", sweep.resume, "Complete an interrupted sweep, reusing its finished points");
+  sweep_cmd->add_option("--rank-timeout", rank_timeout,
+                        "Under mpirun: a rank silent this long is declared lost, e.g. '60 s' (default 60 s)");
   sweep_cmd->add_flag("--force", sweep.force, "Overwrite an existing output file");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress on the terminal");
   sweep_cmd->footer(
@@ -174,9 +179,26 @@ int navmc_main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
+  if (!rank_timeout.empty()) {
+    double seconds = 0.0;
+    try {
+      seconds = parse_quantity_as(rank_timeout, dims::time);
+    } catch (const std::exception& e) {
+      error_line("--rank-timeout: " + std::string(e.what()) + " (give a time with its unit, e.g. '60 s')");
+      return kExitBadInput;
+    }
+    if (!(seconds >= 1.0) || seconds > 7 * 86400.0) {
+      error_line("--rank-timeout: must be between 1 s and 7 days");
+      return kExitBadInput;
+    }
+#ifdef NAVMC_MPI
+    navmc::mpi::set_rank_timeout(seconds);
+#endif
+  }
   install_signal_handlers();
-#ifdef NAVMC_MPI  // under mpirun with several ranks, rank 0's runs spread their trials over the ranks
+#ifdef NAVMC_MPI  // under mpirun with several ranks, rank 0's runs spread their trials (or sweep points) over the ranks
   set_scheduler(navmc::mpi::scheduler());
+  set_task_scheduler(navmc::mpi::task_scheduler());
 #endif
   if (trials >= 0) run.trials = trials;
   if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
@@ -223,6 +245,7 @@ int main(int argc, char** argv) {
   hooks.load_scenario = [](const std::string& yaml, const std::string& source) {
     return navmc::app::scenario_from_tree(navmc::app::parse_yaml_text(yaml, source), source);
   };
+  hooks.run_task = navmc::app::run_point_task;
   hooks.exit_ok = navmc::app::kExitOk;
   hooks.exit_runtime = navmc::app::kExitRuntime;
   hooks.exit_interrupted = navmc::app::kExitInterrupted;

@@ -7,9 +7,12 @@
 namespace navmc::app {
 namespace {
 const engine::Scheduler* g_scheduler = nullptr;
+const engine::TaskScheduler* g_task_scheduler = nullptr;
 }  // namespace
 
 void set_scheduler(const engine::Scheduler* scheduler) { g_scheduler = scheduler; }
+void set_task_scheduler(const engine::TaskScheduler* scheduler) { g_task_scheduler = scheduler; }
+const engine::TaskScheduler* task_scheduler() { return g_task_scheduler; }
 
 RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt) {
   engine::RunOptions eo = opt;

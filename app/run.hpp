@@ -7,6 +7,7 @@
 
 #include "app/scenario.hpp"
 #include "engine/ensemble.hpp"
+#include "engine/tasks.hpp"
 #include "sim/trajectory/truth.hpp"
 
 namespace navmc::app {
@@ -21,6 +22,11 @@ struct RunOptions : engine::RunOptions {
 /// The scheduler of every run of this process (main() sets the MPI one under
 /// mpirun); nullptr: this process.
 void set_scheduler(const engine::Scheduler* scheduler);
+
+/// The scheduler of independent tasks (a sweep's points) over the processes of
+/// the job (main() sets the MPI one under mpirun); nullptr: none.
+void set_task_scheduler(const engine::TaskScheduler* scheduler);
+[[nodiscard]] const engine::TaskScheduler* task_scheduler();
 
 /// Runs the trials of the scenario on the shared truth.
 RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt);

@@ -195,6 +195,124 @@ Plan make_plan(const SweepCommand& c) {
   return P;
 }
 
+
+// The attributes that name a point in its group.
+struct PointLabels {
+  std::int64_t index = 0;
+  std::vector<std::string> keys, values, labels;
+};
+
+PointLabels labels_of(const Plan& P, std::size_t p) {
+  PointLabels L;
+  L.index = static_cast<std::int64_t>(p);
+  for (const auto& a : P.def.assignment(p)) {
+    L.keys.push_back(a.path);
+    L.values.push_back(a.value);
+    L.labels.push_back(a.label);
+  }
+  return L;
+}
+
+// Runs one point and writes its group: the run layout (Monte Carlo) or the
+// budget layout (covariance), then the point's attributes. False when stopped
+// before it finished (the group is then to be discarded). The same code for a
+// point run here and one run on another MPI rank (run_point_task).
+bool compute_point(h5::Group& g, const Scenario& s, const sim::Truth& truth, SweepMethod method, const PointLabels& L,
+                   const RunOptions& opt, double& seconds) {
+  if (method == SweepMethod::covariance) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const engine::CovarianceResult cr = engine::covariance_analysis(s, truth, {}, opt.stop);
+    if (cr.interrupted) return false;
+    write_budget_file(g, s, cr);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {
+    RunOptions o = opt;
+    std::optional<h5::TrialWriter> per_trial;
+    if (s.output.per_trial) {
+      per_trial.emplace(g, make_layout(s));
+      o.on_trial = [&](const analysis::TrialRecord& rec) { per_trial->append(rec); };
+    }
+    const RunResult r = run_monte_carlo(s, truth, o);
+    if (!r.complete) return false;
+    h5::RunMetadata meta;
+    meta.version = navmc::version;
+    meta.scenario_yaml = s.resolved_yaml;
+    meta.attributes["name"] = s.name;
+    meta.seed = s.seed;
+    meta.created = h5::iso8601_utc_now();
+    meta.trials_requested = r.trials_requested;
+    meta.complete = r.complete;
+    for (const auto& o2 : s.gnss.outages) meta.outages.push_back({o2.start, o2.start + o2.duration});
+    h5::write_run(g, *r.stats, r.summary, meta);
+    seconds = r.seconds;
+  }
+  g.set_attr("sweep_point", L.index);
+  g.set_attr("varied", L.keys);
+  g.set_attr("values", L.values);
+  g.set_attr("labels", L.labels);
+  return true;
+}
+
+// A point as a task for another process (engine/tasks.hpp): length-prefixed fields.
+void put(std::string& out, const std::string& field) {
+  out += std::to_string(field.size());
+  out += ':';
+  out += field;
+}
+std::string get(std::string_view& in) {
+  const std::size_t colon = in.find(':');
+  if (colon == std::string_view::npos) throw std::runtime_error("malformed sweep point task");
+  const std::size_t n = std::stoul(std::string(in.substr(0, colon)));
+  if (in.size() < colon + 1 + n) throw std::runtime_error("malformed sweep point task");
+  std::string field(in.substr(colon + 1, n));
+  in.remove_prefix(colon + 1 + n);
+  return field;
+}
+void put_list(std::string& out, const std::vector<std::string>& v) {
+  put(out, std::to_string(v.size()));
+  for (const auto& x : v) put(out, x);
+}
+std::vector<std::string> get_list(std::string_view& in) {
+  std::vector<std::string> v(std::stoul(get(in)));
+  for (auto& x : v) x = get(in);
+  return v;
+}
+
+std::string point_task(const Plan& P, std::size_t p, int threads) {
+  const Scenario s = point_scenario(P, p);
+  const PointLabels L = labels_of(P, p);
+  std::string t;
+  put(t, std::to_string(L.index));
+  put(t, P.def.method == SweepMethod::covariance ? "covariance" : "monte_carlo");
+  put(t, std::to_string(threads));
+  put_list(t, L.keys);
+  put_list(t, L.values);
+  put_list(t, L.labels);
+  put(t, s.resolved_yaml);
+  put(t, s.source_file);
+  return t;
+}
+
+// Copies the point groups of the task results into the partial file (one
+// copy and rename, as for a point run here).
+void insert_points(const Plan& P, const std::vector<std::pair<std::size_t, const std::string*>>& results) {
+  const fs::path tmp = analysis::io::temp_path_for(P.partial);
+  TempGuard guard{tmp};
+  fs::copy_file(P.partial, tmp, fs::copy_options::overwrite_existing);
+  {
+    h5::File f = h5::File::open_read_write(tmp);
+    h5::Group points = f.root().require_group("points");
+    for (const auto& [p, bytes] : results) {
+      h5::File image = h5::File::open_image(*bytes, "sweep point " + std::to_string(p));
+      const std::string name = point_group(P, p).substr(std::string("points/").size());
+      image.root().copy_to("point", points, name);
+    }
+    f.close();
+  }
+  fs::rename(tmp, P.partial);
+  guard.path.clear();
+}
+
 }  // namespace
 
 std::string sweep_partial_path(const std::string& out) { return out + ".partial"; }
@@ -203,6 +321,43 @@ std::string sweep_csv_path(const std::string& out) {
   fs::path p(out);
   if (p.extension() == ".h5" || p.extension() == ".hdf5") return p.replace_extension(".csv").string();
   return out + ".csv";
+}
+
+std::string run_point_task(const std::string& payload, const std::atomic<bool>* stop) {
+  std::string_view in(payload);
+  PointLabels L;
+  L.index = std::stoll(get(in));
+  const SweepMethod method = get(in) == "covariance" ? SweepMethod::covariance : SweepMethod::monte_carlo;
+  const int threads = std::stoi(get(in));
+  L.keys = get_list(in);
+  L.values = get_list(in);
+  L.labels = get_list(in);
+  const std::string yaml = get(in), source = get(in);
+  const Scenario s = scenario_from_tree(parse_yaml_text(yaml, source), source);
+  if (s.resolved_yaml != yaml)
+    throw std::runtime_error("sweep point " + std::to_string(L.index) +
+                             ": the scenario resolves differently here (another navmc version, or different preset "
+                             "files at " + source + "?)");
+  // The truth of the last trajectory (consecutive points often share it); one
+  // caller at a time: a worker's main thread, or rank 0's.
+  static std::optional<sim::Truth> truth;
+  static std::string truth_of;
+  const std::string key = truth_key(s);
+  if (!truth || key != truth_of) {
+    truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+    truth_of = key;
+  }
+  static const engine::LocalScheduler here;  // the point's trials run on this process
+  RunOptions opt;
+  opt.threads = threads;
+  opt.quiet = true;
+  opt.stop = stop;
+  opt.scheduler = &here;
+  h5::File f = h5::File::create_in_memory("sweep point " + std::to_string(L.index));
+  h5::Group g = f.root().create_group("point");
+  double seconds = 0.0;
+  if (!compute_point(g, s, *truth, method, L, opt, seconds)) return {};
+  return f.image();
 }
 
 int cmd_sweep(const SweepCommand& c) {
@@ -326,12 +481,59 @@ int cmd_sweep(const SweepCommand& c) {
                    n_done, n, P.partial.string().c_str());
       return kExitInterrupted;
     };
-    for (std::size_t p = 0; p < n; ++p) {
+    auto report_point = [&](std::size_t p, double seconds) {
+      if (c.quiet) return;
+      const PointMetrics m = [&] {
+        h5::File f = h5::File::open_read(P.partial);
+        return read_point_metrics(f.root().open_group(point_group(P, p)));
+      }();
+      std::fprintf(stderr, "point %zu [%zu/%zu] %s: final horizontal %.4g m, max outage horizontal %.4g m%s%s (%.1f s)\n",
+                   p, n_done, n, point_text(P.def.assignment(p)).c_str(), m.final_horizontal_error,
+                   m.max_outage_horizontal_error, m.dominant_source.empty() ? "" : ", dominant ",
+                   m.dominant_source.c_str(), seconds);
+    };
+    std::vector<std::size_t> todo;
+    for (std::size_t p = 0; p < n; ++p)
+      if (!done[p]) todo.push_back(p);
+    const engine::TaskScheduler* spread = task_scheduler();
+    if (spread && !(P.def.method == SweepMethod::covariance || todo.size() > static_cast<std::size_t>(spread->processes())))
+      spread = nullptr;  // few Monte-Carlo points: each point's trials go over the ranks instead
+    if (spread != nullptr) {
+      // The points themselves over the processes (MPI ranks): each runs whole
+      // points with its threads; rank 0 copies each finished point into the partial.
+      if (!c.quiet)
+        std::fprintf(stderr, "  %zu points over %d ranks\n", todo.size(), spread->processes());
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        spread->run(
+            todo.size(), [&](std::size_t i) { return point_task(P, todo[i], c.threads); },
+            [&](std::size_t i) { return run_point_task(point_task(P, todo[i], c.threads), &stop_flag()); },
+            [&](std::size_t i, std::string&& bytes) {
+              insert_points(P, {{todo[i], &bytes}});
+              done[todo[i]] = true;
+              ++n_done;
+              ++finished_now;
+              report_point(todo[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+              return !(c.stop_after_points >= 0 && finished_now >= c.stop_after_points);
+            },
+            &stop_flag());
+      } catch (const std::runtime_error& e) {  // a rank failed or was lost: its finished points are kept
+        error_line(e.what());
+        std::fprintf(stderr, "navmc: %zu of %zu points are finished in %s; complete the sweep with --resume\n", n_done,
+                     n, P.partial.string().c_str());
+        return kExitRuntime;
+      }
+      if (n_done < n) {
+        std::size_t p = 0;
+        while (p < n && done[p]) ++p;
+        return interrupted(p, false);
+      }
+    }
+    for (std::size_t p = 0; p < n && spread == nullptr; ++p) {
       if (done[p]) continue;
       if (stop_flag().load()) return interrupted(p, false);
       if (c.stop_after_points >= 0 && finished_now >= c.stop_after_points) return interrupted(p, false);
       const Scenario s = point_scenario(P, p);
-      const auto assignment = P.def.assignment(p);
       const std::string key = truth_key(s);
       if (!truth || key != truth_of) {
         truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
@@ -340,51 +542,17 @@ int cmd_sweep(const SweepCommand& c) {
       const fs::path tmp = analysis::io::temp_path_for(P.partial);
       TempGuard guard{tmp};
       fs::copy_file(P.partial, tmp, fs::copy_options::overwrite_existing);
-      RunResult r;
+      double seconds = 0.0;
       {
         h5::File f = h5::File::open_read_write(tmp);
         h5::Group g = f.root().create_group(point_group(P, p));
-        if (P.def.method == SweepMethod::covariance) {
-          // One covariance analysis (the budget layout, README "Covariance analysis").
-          const auto t0 = std::chrono::steady_clock::now();
-          const engine::CovarianceResult cr = engine::covariance_analysis(s, *truth, {}, &stop_flag());
-          if (cr.interrupted) return interrupted(p, true);
-          write_budget_file(g, s, cr);
-          r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        } else {
         RunOptions opt;
         opt.threads = c.threads;
         opt.quiet = c.quiet;
         opt.stop = &stop_flag();
         opt.progress_label = "trials of point " + std::to_string(p) + " [" + std::to_string(p + 1) + "/" + std::to_string(n) + "]";
-        std::optional<h5::TrialWriter> per_trial;
-        if (s.output.per_trial) {
-          per_trial.emplace(g, make_layout(s));
-          opt.on_trial = [&](const analysis::TrialRecord& rec) { per_trial->append(rec); };
-        }
-        r = run_monte_carlo(s, *truth, opt);
-        if (!r.complete) return interrupted(p, true);  // the guard removes the copy
-        h5::RunMetadata meta;
-        meta.version = navmc::version;
-        meta.scenario_yaml = s.resolved_yaml;
-        meta.attributes["name"] = s.name;
-        meta.seed = s.seed;
-        meta.created = h5::iso8601_utc_now();
-        meta.trials_requested = r.trials_requested;
-        meta.complete = r.complete;
-        for (const auto& o : s.gnss.outages) meta.outages.push_back({o.start, o.start + o.duration});
-        h5::write_run(g, *r.stats, r.summary, meta);
-        }
-        std::vector<std::string> keys, values, labels;
-        for (const auto& a : assignment) {
-          keys.push_back(a.path);
-          values.push_back(a.value);
-          labels.push_back(a.label);
-        }
-        g.set_attr("sweep_point", static_cast<std::int64_t>(p));
-        g.set_attr("varied", keys);
-        g.set_attr("values", values);
-        g.set_attr("labels", labels);
+        if (!compute_point(g, s, *truth, P.def.method, labels_of(P, p), opt, seconds))
+          return interrupted(p, true);  // the guard removes the copy
         f.close();
       }
       fs::rename(tmp, P.partial);
@@ -392,16 +560,7 @@ int cmd_sweep(const SweepCommand& c) {
       done[p] = true;
       ++n_done;
       ++finished_now;
-      if (!c.quiet) {
-        const PointMetrics m = [&] {
-          h5::File f = h5::File::open_read(P.partial);
-          return read_point_metrics(f.root().open_group(point_group(P, p)));
-        }();
-        std::fprintf(stderr, "point %zu [%zu/%zu] %s: final horizontal %.4g m, max outage horizontal %.4g m%s%s (%.1f s)\n",
-                     p, p + 1, n, point_text(assignment).c_str(), m.final_horizontal_error,
-                     m.max_outage_horizontal_error, m.dominant_source.empty() ? "" : ", dominant ",
-                     m.dominant_source.c_str(), r.seconds);
-      }
+      report_point(p, seconds);
     }
 
     // Final file: the partial plus /sweep, moved into place atomically.

@@ -1,9 +1,12 @@
 // Parameter sweeps for trade studies: `navmc sweep` and the scenario's
 // `sweep:` block. Each point is a full run (same layout under /points/NNN);
 // /sweep/table holds one row per point. Points run one after another, each
-// on all threads; a finished point is on disk before the next starts.
+// on all threads; a finished point is on disk before the next starts. Under
+// mpirun (a task scheduler, app/run.hpp) a covariance sweep, or one with more
+// points than ranks, runs whole points on every rank instead.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -38,5 +41,10 @@ int cmd_sweep(const SweepCommand& c);
 /// (`<out>.partial`) and the CSV table (`<out>` with .csv instead of .h5).
 std::string sweep_partial_path(const std::string& out);
 std::string sweep_csv_path(const std::string& out);
+
+/// Runs one sweep point from its task payload (the point's resolved scenario
+/// and labels, as rank 0 sends it) and returns an HDF5 file image holding its
+/// group `point`; "" when `stop` cut it short. The MPI ranks' run_task hook.
+std::string run_point_task(const std::string& payload, const std::atomic<bool>* stop);
 
 }  // namespace navmc::app

@@ -49,6 +49,9 @@ struct RunResult {
   bool complete = false;              // every requested trial is in the statistics
   std::int64_t trials_requested = 0;
   std::int64_t trials_done = 0;       // in order, from first_trial
+  /// Why an incomplete run ended other than by the stop flag ("": it did not;
+  /// e.g. an MPI rank declared lost). The trials before it are still kept.
+  std::string ended_by;
   double seconds = 0.0;               // wall time of the trials
 };
 
@@ -79,6 +82,9 @@ class OrderedReduction {
   [[nodiscard]] std::int64_t first_trial() const { return first_; }
   [[nodiscard]] std::int64_t count() const { return count_; }
   [[nodiscard]] std::int64_t done() const { return out_.trials_done; }
+  /// Ends the run short of its count for `why` (RunResult::ended_by); the
+  /// trials added so far stay in the statistics.
+  void end_early(std::string why) { out_.ended_by = std::move(why); }
 
  private:
   const TrialContext& ctx_;

@@ -23,13 +23,29 @@
 // Failures. Every MPI call returns its error (MPI_ERRORS_RETURN) and is checked.
 // A rank that fails a trial or cannot load the scenario sends the error to rank
 // 0, which ends the run with that one line (exit 3, no output file) and aborts
-// the job. A rank that dies makes Open MPI tear the job down: rank 0 receives
-// SIGTERM (SIGKILL follows about a second later); its signal handler removes
-// the temporary files at once, and rank 0 discards the run, prints one line
-// and exits. Because a dead rank
-// and an interrupt (Ctrl-C on mpirun, scancel) reach rank 0 the same way, an
-// interrupted MPI run writes nothing (a sweep keeps its finished points in
-// OUT.h5.partial for --resume).
+// the job.
+//
+// Stops keep finished work (issue 22). Open MPI stops a job (Ctrl-C on
+// mpirun, scancel, a Slurm time limit, a rank that died) with SIGTERM to every
+// rank and SIGKILL odls_base_sigkill_timeout later (1 s by default). Rank 0's
+// handler raises the stop flag; its coordinator sends kStop to every rank at
+// work and, for at most kDrain (0.5 s), gathers what they finished (whole
+// blocks, and the finished trials of the block they were in); rank 0 then adds
+// every trial that continues the run in trial order and the command writes
+// them as a single process does, marked incomplete. A sweep keeps its finished
+// points in OUT.h5.partial for --resume.
+//
+// Lost ranks. While a job runs, each worker's pulse thread sends a heartbeat
+// (every tenth of the rank timeout, at most 1 s) with its progress. A worker
+// silent for longer than the rank timeout (--rank-timeout) is declared lost:
+// one error line naming rank and host, at once; nothing new is handed out, the
+// other ranks finish what they hold, rank 0 runs the lost rank's block itself,
+// and the run ends with every trial handed out (RunResult::ended_by: exit 3,
+// the file written). The job is then aborted, which ends the lost rank.
+//
+// Tasks (a sweep's points, engine/tasks.hpp) go out one at a time to whichever
+// rank is free, rank 0 included; each runs a whole point with its threads
+// (ProcessHooks::run_task) and sends back its bytes.
 #pragma once
 
 #include <atomic>
@@ -37,6 +53,7 @@
 
 #include "engine/ensemble.hpp"
 #include "engine/scenario.hpp"
+#include "engine/tasks.hpp"
 
 namespace navmc::mpi {
 
@@ -47,6 +64,9 @@ struct ProcessHooks {
   void (*install_signal_handlers)() = nullptr; // the command line's handlers (worker ranks)
   /// The scenario of a resolved YAML text (the loader of the command line).
   engine::Scenario (*load_scenario)(const std::string& yaml, const std::string& source_file) = nullptr;
+  /// Runs one task of a TaskScheduler run (its payload) on this process: the
+  /// result bytes, or "" when `stop` cut it short.
+  std::string (*run_task)(const std::string& payload, const std::atomic<bool>* stop) = nullptr;
   int exit_ok = 0, exit_runtime = 3, exit_interrupted = 130;
 };
 
@@ -59,8 +79,16 @@ int run_process(int argc, char** argv, const ProcessHooks& hooks);
 /// Its run() throws std::runtime_error when a rank fails or the job is stopped.
 [[nodiscard]] const engine::Scheduler* scheduler();
 
-/// True when `message` is the job-stopped error and rank 0's signal handler
-/// has already printed it (error_line then prints no second line).
-[[nodiscard]] bool stop_already_reported(const std::string& message);
+/// The scheduler that spreads independent tasks (sweep points) over the
+/// ranks: on rank 0 of a job with more than one rank; nullptr otherwise.
+[[nodiscard]] const engine::TaskScheduler* task_scheduler();
+
+/// A worker silent for longer than this is declared lost [s].
+inline constexpr double kDefaultRankTimeout = 60.0;
+void set_rank_timeout(double seconds);
+
+/// True when `message` is an error line this layer has already printed (a
+/// lost rank is reported at once; error_line then prints no second line).
+[[nodiscard]] bool already_reported(const std::string& message);
 
 }  // namespace navmc::mpi

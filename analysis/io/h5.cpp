@@ -483,6 +483,12 @@ void Group::remove(const std::string& name) {
     throw Error("HDF5: cannot remove '" + name + "' from '" + file_path() + "'");
 }
 
+void Group::copy_to(const std::string& name, Group& dst, const std::string& dst_name) const {
+  if (H5Ocopy(h_.get(), name.c_str(), dst.h_.get(), dst_name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+    throw Error("HDF5: cannot copy '" + child_path(name) + "' of '" + file_path() + "' to '" + dst.child_path(dst_name) +
+                "' of '" + dst.file_path() + "'");
+}
+
 Dataset Group::write_raw(const std::string& name, ElementType type, const void* data, const Shape& shape,
                          const DatasetOptions& options) {
   const std::string where = child_path(name);
@@ -644,6 +650,42 @@ File File::open_read_write(const std::filesystem::path& path) {
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose);
   if (f.get() < 0) fail_at("cannot open file for writing", "", path.string());
   return File(std::move(f), path);
+}
+
+namespace {
+Handle core_fapl() {
+  Handle fapl = strong_close_fapl();
+  H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, /*backing_store=*/0);
+  return fapl;
+}
+}  // namespace
+
+File File::create_in_memory(const std::string& name) {
+  silence_errors();
+  const Handle fapl = core_fapl();
+  Handle f(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+  if (f.get() < 0) fail_at("cannot create file in memory", "", name);
+  return File(std::move(f), name);
+}
+
+File File::open_image(const std::string& bytes, const std::string& name) {
+  silence_errors();
+  const Handle fapl = core_fapl();
+  if (H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
+    fail_at("cannot take the file image", "", name);
+  Handle f(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+  if (f.get() < 0) fail_at("cannot open the file image", "", name);
+  return File(std::move(f), name);
+}
+
+std::string File::image() {
+  flush();
+  const ssize_t n = H5Fget_file_image(file_.get(), nullptr, 0);
+  if (n < 0) fail_at("cannot get the file image", "", path_.string());
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  if (H5Fget_file_image(file_.get(), bytes.data(), bytes.size()) != n)
+    fail_at("cannot get the file image", "", path_.string());
+  return bytes;
 }
 
 File::~File() {

@@ -202,6 +202,10 @@ class Group : public Object {
   [[nodiscard]] std::vector<std::string> children() const;
   /// Removes the child link `name` (group or dataset). @throws Error if there is none.
   void remove(const std::string& name);
+  /// Copies the child object `name` (a group with everything under it, or a
+  /// dataset, with their attributes) to `dst_name` in `dst`, which may be in
+  /// another file (H5Ocopy). @throws Error on failure.
+  void copy_to(const std::string& name, Group& dst, const std::string& dst_name) const;
 
   /// Writes a double dataset of the given shape from row-major data.
   Dataset write(const std::string& name, const double* data, const Shape& shape,
@@ -248,6 +252,13 @@ class File {
   static File create(const std::filesystem::path& path, bool overwrite = true);
   static File open_read(const std::filesystem::path& path);
   static File open_read_write(const std::filesystem::path& path);
+  /// A file in memory only (HDF5's core driver, no backing store); `name`
+  /// appears in error messages. image() gives its bytes.
+  static File create_in_memory(const std::string& name);
+  /// Opens the bytes of a file (image()) read-only, in memory.
+  static File open_image(const std::string& bytes, const std::string& name);
+  /// The bytes of this file as it would be on disk (flushes it first).
+  [[nodiscard]] std::string image();
 
   File() = default;
   File(File&&) noexcept = default;

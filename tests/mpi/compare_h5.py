@@ -2,7 +2,11 @@
 """Exit 0 when two navmc HDF5 files are bit for bit the same, dataset by dataset
 and attribute by attribute, except the attributes that record when and how fast
 the run went (`created`, `run_time`, `trials_per_second`). Else print the first
-difference and exit 1.   usage: compare_h5.py A.h5 B.h5"""
+difference and exit 1.
+  usage: compare_h5.py A.h5 B.h5 [--root-attrs-ignored a,b,...]
+--root-attrs-ignored also skips those attributes of the root group (an
+interrupted run against a complete run over the same trials: `complete`,
+`trials_requested` and the scenario's `trials` differ, the statistics must not)."""
 import sys
 
 import h5py
@@ -11,8 +15,8 @@ import numpy as np
 IGNORED = {"created", "run_time", "trials_per_second"}
 
 
-def attrs(obj):
-    return {k: obj.attrs[k] for k in obj.attrs if k not in IGNORED}
+def attrs(obj, extra=()):
+    return {k: obj.attrs[k] for k in obj.attrs if k not in IGNORED and k not in extra}
 
 
 def same_value(a, b):
@@ -30,7 +34,7 @@ def objects(f):
     return names
 
 
-def main(path_a, path_b):
+def main(path_a, path_b, root_ignored=()):
     with h5py.File(path_a, "r") as a, h5py.File(path_b, "r") as b:
         na, nb = objects(a), objects(b)
         if na != nb:
@@ -40,7 +44,8 @@ def main(path_a, path_b):
         checked = 0
         for name in [""] + na:
             oa, ob = (a[name], b[name]) if name else (a, b)
-            aa, ab = attrs(oa), attrs(ob)
+            extra = root_ignored if not name else ()
+            aa, ab = attrs(oa, extra), attrs(ob, extra)
             if sorted(aa) != sorted(ab):
                 print(f"/{name}: attribute names differ: {sorted(set(aa) ^ set(ab))}")
                 return 1
@@ -61,7 +66,12 @@ def main(path_a, path_b):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    ignored = ()
+    if len(args) == 4 and args[2] == "--root-attrs-ignored":
+        ignored = tuple(args[3].split(","))
+        args = args[:2]
+    if len(args) != 2:
         print(__doc__)
         sys.exit(2)
-    sys.exit(main(sys.argv[1], sys.argv[2]))
+    sys.exit(main(args[0], args[1], ignored))
