@@ -309,4 +309,52 @@ TEST(H5, GroupRemoveUnlinksAChild) {
   }
 }
 
+TEST(H5, InMemoryImageCopiesIntoAFileOnDisk) {
+  // A sweep point run on another MPI rank travels as the image of an in-memory
+  // file; rank 0 copies its group into the sweep file. Every value, shape,
+  // integer type and attribute must arrive as written.
+  std::string bytes;
+  {
+    File mem = File::create_in_memory("point in memory");
+    Group g = mem.root().create_group("point");
+    g.set_attr("sweep_point", std::int64_t{7});
+    g.set_attr("labels", std::vector<std::string>{"imu.preset=tactical"});
+    const double rows[6] = {1.0, -0.0, 3.5, std::nan(""), 1e-300, 6.0};
+    g.create_group("errors").write("rms", rows, Shape{2, 3}).set_attr("units", "m");
+    g.write_int64("count", std::vector<std::int64_t>{5, -9});
+    bytes = mem.image();
+    EXPECT_FALSE(fs::exists("point in memory"));  // no file on disk
+  }
+  ASSERT_GT(bytes.size(), 0U);
+  const fs::path path = scratch("copied.h5");
+  {
+    File image = File::open_image(bytes, "the image");
+    File f = File::create(path);
+    Group points = f.root().create_group("points");
+    image.root().copy_to("point", points, "007");
+    f.close();
+  }
+  {
+  File f = File::open_read(path);
+  const Group g = f.root().open_group("points/007");
+  EXPECT_EQ(g.attr_int64("sweep_point"), 7);
+  EXPECT_EQ(g.attr_strings("labels"), std::vector<std::string>{"imu.preset=tactical"});
+  const Array rms = g.read("errors/rms");
+  ASSERT_EQ(rms.shape, (Shape{2, 3}));
+  EXPECT_EQ(rms.data[0], 1.0);
+  EXPECT_TRUE(std::signbit(rms.data[1]));
+  EXPECT_TRUE(std::isnan(rms.data[3]));
+  EXPECT_EQ(rms.data[4], 1e-300);
+  EXPECT_EQ(g.open_dataset("errors/rms").attr_string("units"), "m");
+  EXPECT_TRUE(g.open_dataset("count").is_integer());
+  EXPECT_EQ(g.read_int64("count").data, (std::vector<std::int64_t>{5, -9}));
+  }
+  // A copy onto an existing name, or from a missing one, is an error naming both files.
+  File image = File::open_image(bytes, "the image");
+  File again = File::open_read_write(path);
+  Group points = again.root().open_group("points");
+  EXPECT_THROW(image.root().copy_to("point", points, "007"), Error);
+  EXPECT_THROW(image.root().copy_to("missing", points, "008"), Error);
+}
+
 }  // namespace

@@ -17,6 +17,8 @@
 #include "app/sweep.hpp"
 #include "app/sweep_definition.hpp"
 #include "app/sweep_table.hpp"
+#include "app/run.hpp"
+#include "engine/tasks.hpp"
 #include "nav/core/constants.hpp"
 
 namespace {
@@ -363,6 +365,65 @@ TEST(SweepFile, CovarianceSweepResumesAndNamesTheDominantSource) {
     expect_same_tree(a.root(), b.root(), "");
   }
   EXPECT_EQ(slurp(dir / "full.csv"), slurp(dir / "part.csv"));
+  if (!HasFailure()) remove_scratch(dir);
+}
+
+// The points of a sweep as tasks, the way the MPI ranks run them (issue 22)
+// but in one process: each from its payload alone (run_point_task, what a
+// worker rank does), delivered last point first.
+class ReversedTasks final : public navmc::engine::TaskScheduler {
+ public:
+  void run(std::size_t count, const std::function<std::string(std::size_t)>& payload,
+           const std::function<std::string(std::size_t)>& /*local*/,
+           const std::function<bool(std::size_t, std::string&&)>& on_result,
+           const std::atomic<bool>* stop) const override {
+    for (std::size_t k = count; k-- > 0;) {
+      std::string bytes = run_point_task(payload(k), stop);
+      if (bytes.empty() || !on_result(k, std::move(bytes))) return;
+    }
+  }
+  [[nodiscard]] int processes() const override { return 2; }
+};
+
+struct TaskSchedulerScope {
+  explicit TaskSchedulerScope(const navmc::engine::TaskScheduler* s) { set_task_scheduler(s); }
+  ~TaskSchedulerScope() { set_task_scheduler(nullptr); }
+};
+
+TEST(SweepFile, PointsRunAsTasksEqualTheSweepRunHere) {
+  // Monte Carlo (3 points > 2 processes) and covariance sweeps: the points
+  // computed from their payloads and copied in from file images, in reverse
+  // order, give the same file dataset for dataset and attribute for attribute;
+  // a stop after one point keeps it for --resume, here without tasks.
+  const fs::path dir = scratch("tasks");
+  for (const char* method : {"monte_carlo", "covariance"}) {
+    const fs::path here = dir / (std::string(method) + "-here.h5"), tasks = dir / (std::string(method) + "-tasks.h5"),
+                   part = dir / (std::string(method) + "-part.h5");
+    SweepCommand c = small_sweep(here);
+    c.method = method;
+    ASSERT_EQ(cmd_sweep(c), kExitOk) << method;
+    const ReversedTasks reversed;
+    {
+      const TaskSchedulerScope scope(&reversed);
+      SweepCommand t = c;
+      t.output = tasks.string();
+      ASSERT_EQ(cmd_sweep(t), kExitOk) << method;
+      SweepCommand i = c;
+      i.output = part.string();
+      i.stop_after_points = 1;
+      ASSERT_EQ(cmd_sweep(i), kExitInterrupted) << method;
+      h5::File f = h5::File::open_read(sweep_partial_path(part.string()));
+      EXPECT_EQ(f.root().open_group("points").children(), std::vector<std::string>{"002"}) << method;
+    }
+    SweepCommand r = c;
+    r.output = part.string();
+    r.resume = true;
+    ASSERT_EQ(cmd_sweep(r), kExitOk) << method;
+    h5::File a = h5::File::open_read(here), b = h5::File::open_read(tasks), p = h5::File::open_read(part);
+    expect_same_tree(a.root(), b.root(), "");
+    expect_same_tree(a.root(), p.root(), "");
+    EXPECT_EQ(slurp(dir / (std::string(method) + "-here.csv")), slurp(dir / (std::string(method) + "-tasks.csv")));
+  }
   if (!HasFailure()) remove_scratch(dir);
 }
 
