@@ -77,6 +77,7 @@ struct World {
   bool dirty = false;       // a distributed run ended abnormally: workers may be mid-block or lost
   bool stop_answered = false;  // after a stop, every worker at work answered it (the job can end cleanly)
   bool quit_received = false;  // a worker got kQuit
+  bool coordinator_stuck = false;  // rank 0's coordinator is inside an MPI call that may never return
   std::int64_t last_job = 0;
   std::vector<std::string> hosts;  // processor name of each rank
 };
@@ -89,12 +90,18 @@ std::string g_reported;  // an error line this layer printed itself
 
 std::atomic<bool>& stop_flag() { return *g_hooks.stop; }
 
+// A failed MPI call: on rank 0 during a run, most often a rank that died (its
+// shared-memory or network peer is gone).
+struct MpiFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 void check(int rc, const char* what) {
   if (rc == MPI_SUCCESS) return;
   char text[MPI_MAX_ERROR_STRING];
   int len = 0;
   MPI_Error_string(rc, text, &len);
-  throw std::runtime_error(std::string("MPI: ") + what + " failed: " + std::string(text, static_cast<std::size_t>(len)));
+  throw MpiFailure(std::string("MPI: ") + what + " failed: " + std::string(text, static_cast<std::size_t>(len)));
 }
 
 // Control messages: int64 words and strings in a byte buffer.
@@ -540,6 +547,7 @@ struct Shared {
   std::string error;               // first failure (ends the run)
   std::string lost;                // a rank was lost (the run ends with what is handed out)
   std::atomic<bool> abort{false};  // main thread gives up: coordinator returns
+  std::atomic<bool> done{false};   // the coordinator has returned
 
   std::unique_ptr<analysis::TrialRecord> take() {  // under m
     if (pool.empty()) return std::make_unique<analysis::TrialRecord>(layout);
@@ -580,7 +588,13 @@ struct Shared {
 // heartbeats, until every worker has been told that no block is left (or is
 // lost), the run is stopped (it then gathers the finished trials of every
 // rank) or abandoned.
-void coordinate(Shared& sh, std::int64_t job, std::size_t rb, const std::atomic<bool>* stop) {
+void coordinate(const std::shared_ptr<Shared>& shared, std::int64_t job, std::size_t rb,
+                const std::atomic<bool>* stop) {
+  Shared& sh = *shared;
+  struct Done {
+    std::atomic<bool>& flag;
+    ~Done() { flag.store(true); }
+  } done{sh.done};
   const int size = g_world.size;
   std::vector<Peer> peers(static_cast<std::size_t>(size));
   for (auto& p : peers) p.heard = Clock::now();
@@ -713,6 +727,17 @@ void coordinate(Shared& sh, std::int64_t job, std::size_t rb, const std::atomic<
                                  std::to_string(w));
       }
     }
+  } catch (const MpiFailure& e) {
+    // Communication failed (a rank died?): keep what is finished, as for a
+    // lost rank, with every block still out run on rank 0.
+    const std::string line = std::string(e.what()) + " (a rank died?): keeping what the ranks finished";
+    report_now(line);
+    std::lock_guard<std::mutex> lk(sh.m);
+    sh.no_more = true;
+    for (const Peer& p : peers)
+      if (p.n > 0 && !p.lost) sh.refill.emplace_back(p.b0, p.n);
+    if (sh.lost.empty()) sh.lost = line;
+    sh.cv.notify_all();
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lk(sh.m);
     if (sh.error.empty()) sh.error = e.what();
@@ -720,20 +745,34 @@ void coordinate(Shared& sh, std::int64_t job, std::size_t rb, const std::atomic<
   }
 }
 
-// Joins a coordinator thread on every way out; abandoning it (it returns at
-// its next poll) only when the run fails.
+// Joins a coordinator thread on every way out. Abandoned (the run failed or
+// stopped), the coordinator returns within kDrain, unless it is inside an MPI
+// receive that never completes (a rank died in the middle of sending a
+// message): after kDrain + 1 s it is left behind (detached; the process then
+// leaves without touching MPI again), so that the finished work is written.
 template <class S>
 struct Joiner {
-  S& sh;
+  std::shared_ptr<S> sh;
   std::thread& t;
-  Joiner(S& s, std::thread& th) : sh(s), t(th) {}
+  Joiner(std::shared_ptr<S> s, std::thread& th) : sh(std::move(s)), t(th) {}
   Joiner(const Joiner&) = delete;
   Joiner& operator=(const Joiner&) = delete;
   ~Joiner() { join(true); }
   void join(bool abandon) {
     if (!t.joinable()) return;
-    if (abandon) sh.abort.store(true);
-    t.join();
+    if (abandon) sh->abort.store(true);
+    if (!abandon && !(g_hooks.stop && stop_flag().load())) {
+      t.join();
+      return;
+    }
+    const auto until = Clock::now() + kDrain + std::chrono::seconds(1);
+    while (!sh->done.load() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (sh->done.load()) {
+      t.join();
+    } else {
+      g_world.coordinator_stuck = true;
+      t.detach();  // owns its state (shared_ptr); blocked in MPI until the process ends
+    }
   }
 };
 
@@ -764,13 +803,14 @@ void MpiScheduler::run(const TrialContext& ctx, int threads_requested, const std
   jm.i64(job).i64(first).i64(count).i64(threads_requested).i64(heartbeat_ms()).str(s.resolved_yaml).str(s.source_file);
   for (int w = 1; w < g_world.size; ++w) send(jm.bytes(), w, kJob);
 
-  Shared sh(layout);
+  const auto shared = std::make_shared<Shared>(layout);
+  Shared& sh = *shared;
   sh.count = count;
   // Memory bound of the reorder buffer: kWindowBytes, but room for 4 blocks per rank.
   sh.window = std::max<std::int64_t>(static_cast<std::int64_t>(kWindowBytes / std::max<std::size_t>(rb, 1)),
                                      4 * block * g_world.size);
-  std::thread coordinator(coordinate, std::ref(sh), job, rb, stop);
-  Joiner<Shared> joiner(sh, coordinator);
+  std::thread coordinator(coordinate, shared, job, rb, stop);
+  Joiner<Shared> joiner(shared, coordinator);
 
   std::vector<std::unique_ptr<analysis::TrialRecord>> mine(static_cast<std::size_t>(block));
   std::vector<analysis::TrialRecord*> slots(mine.size());
@@ -881,6 +921,7 @@ struct TaskShared {
   std::atomic<bool> abort{false};     // main thread gives up: coordinator returns
   std::atomic<bool> halt{false};      // on_result asked to stop
   std::atomic<bool> coordinating{true};
+  std::atomic<bool> done{false};      // the coordinator has returned
 
   bool take(std::size_t& i) {  // under m
     if (no_more || next >= payloads.size()) return false;
@@ -891,7 +932,8 @@ struct TaskShared {
 
 // Rank 0's coordinator of a task run: hands tasks out one at a time, receives
 // their results and watches the heartbeats.
-void coordinate_tasks(TaskShared& sh, std::int64_t job, const std::atomic<bool>* stop) {
+void coordinate_tasks(const std::shared_ptr<TaskShared>& shared, std::int64_t job, const std::atomic<bool>* stop) {
+  TaskShared& sh = *shared;
   const int size = g_world.size;
   std::vector<Peer> peers(static_cast<std::size_t>(size));
   for (auto& p : peers) p.heard = Clock::now();
@@ -1003,6 +1045,12 @@ void coordinate_tasks(TaskShared& sh, std::int64_t job, const std::atomic<bool>*
                                  std::to_string(w));
       }
     }
+  } catch (const MpiFailure& e) {  // a rank died? the points finished are kept
+    const std::string line = std::string(e.what()) + " (a rank died?): keeping the points the ranks finished";
+    report_now(line);
+    std::lock_guard<std::mutex> lk(sh.m);
+    if (sh.lost.empty()) sh.lost = line;
+    sh.no_more = true;
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lk(sh.m);
     if (sh.error.empty()) sh.error = e.what();
@@ -1010,6 +1058,7 @@ void coordinate_tasks(TaskShared& sh, std::int64_t job, const std::atomic<bool>*
   }
   sh.coordinating.store(false);
   sh.cv.notify_all();
+  sh.done.store(true);
 }
 
 class MpiTaskScheduler final : public engine::TaskScheduler {
@@ -1028,10 +1077,11 @@ void MpiTaskScheduler::run(std::size_t count, const std::function<std::string(st
   const std::int64_t job = ++g_world.last_job;
   g_world.dirty = true;  // until this run ends cleanly
   arm_stop_handler();
-  TaskShared sh;
+  const auto shared = std::make_shared<TaskShared>();
+  TaskShared& sh = *shared;
   for (std::size_t i = 0; i < count; ++i) sh.payloads.push_back(payload(i));
-  std::thread coordinator(coordinate_tasks, std::ref(sh), job, stop);
-  Joiner<TaskShared> joiner(sh, coordinator);
+  std::thread coordinator(coordinate_tasks, shared, job, stop);
+  Joiner<TaskShared> joiner(shared, coordinator);
   // Delivers the results that arrived, on this thread. Under lk.
   auto deliver = [&](std::unique_lock<std::mutex>& lk) {
     while (!sh.results.empty()) {
@@ -1124,6 +1174,7 @@ int run_process(int argc, char** argv, const ProcessHooks& hooks) {
       std::fflush(stdout);
       std::fflush(stderr);
       if (stop_flag().load()) {  // stopped: the finished work is written; the workers wait for this
+        if (g_world.coordinator_stuck) std::_Exit(status);  // MPI is blocked: leave without it
         for (int w = 1; w < g_world.size; ++w) {
           Out q;
           q.i64(status);

@@ -8,7 +8,7 @@
 #          term   SIGTERM to every rank        } no temporary file; the stop latency, bounded
 #          hang   rank 1 stops responding: declared lost within --rank-timeout, exit 3, trials kept
 #          sweep_covariance  a 12-point covariance sweep over 2 and 3 ranks equals one process
-#          sweep_resume  SIGTERM mid-sweep keeps finished points; --resume on 3 ranks completes it
+#          sweep_resume  the README's Slurm script: SIGTERM keeps finished points, run again on 3 ranks it completes
 #          bad    bad input under mpirun: exit 2 and one error line (not one per rank)
 #   REFERENCE_NAVMC: the single-process binary (default: NAVMC itself, run without mpirun)
 # "Identical" is compare_h5.py: every dataset and attribute bit for bit, except
@@ -194,14 +194,18 @@ sweep_covariance)
   done
   ;;
 sweep_resume)
-  # SIGTERM to the ranks of a covariance sweep over 2 ranks keeps its finished
-  # points; --resume on 3 ranks completes it, equal to one process.
+  # The Slurm batch script of the README (docs/slurm/navmc-sweep.sbatch), run
+  # as Slurm would run it: a covariance sweep on 2 ranks gets SIGTERM on every
+  # rank (a time limit) and keeps its finished points; the same script again,
+  # on 3 ranks, resumes and completes it, equal to one process.
   S="$HERE/sweep_covariance.yaml"
   SET="duration=30 min"
+  SCRIPT="$HERE/../../docs/slurm/navmc-sweep.sbatch"
   "$REF" sweep "$S" --set "$SET" -o "$WORK/ref.h5" --quiet --threads 1 >/dev/null || fail "single-process sweep"
   mkdir "$WORK/out"
   OUT="$WORK/out/sweep.h5"
-  timeout 120 $MPIRUN -np 2 "$NAVMC" sweep "$S" --set "$SET" -o "$OUT" --threads 1 >"$WORK/stdout" 2>"$WORK/stderr" &
+  MPIRUN="$MPIRUN -np 2" NAVMC="$NAVMC" SLURM_CPUS_PER_TASK=1 timeout 120 sh "$SCRIPT" "$S" "$OUT" --set "$SET" \
+    >"$WORK/stdout" 2>"$WORK/stderr" &
   JOB=$!
   i=0
   while [ "$(points_in "$OUT.partial")" -lt 2 ]; do
@@ -219,8 +223,8 @@ sweep_resume)
   [ "$kept" -ge 2 ] && [ "$kept" -lt 12 ] || fail "$kept points in the partial file"
   left="$(ls -A "$WORK/out" | grep -v '^sweep\.h5\.partial$' || true)"
   [ -z "$left" ] || fail "left behind: $left"
-  $MPIRUN -np 3 "$NAVMC" sweep "$S" --set "$SET" -o "$OUT" --threads 1 --resume >/dev/null 2>"$WORK/resume.err" ||
-    { cat "$WORK/resume.err" >&2; fail "--resume on 3 ranks"; }
+  MPIRUN="$MPIRUN -np 3" NAVMC="$NAVMC" SLURM_CPUS_PER_TASK=1 sh "$SCRIPT" "$S" "$OUT" --set "$SET" \
+    >/dev/null 2>"$WORK/resume.err" || { cat "$WORK/resume.err" >&2; fail "the script again (--resume) on 3 ranks"; }
   grep -q "resuming: $kept of 12 points" "$WORK/resume.err" || fail "--resume did not reuse the $kept points"
   $PY "$HERE/compare_h5.py" "$WORK/ref.h5" "$OUT" || fail "the resumed sweep differs from one process"
   echo "sweep_resume: $kept of 12 points kept after SIGTERM on 2 ranks, completed on 3 ranks, identical"
