@@ -26,6 +26,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
@@ -196,6 +197,11 @@ Plan make_plan(const SweepCommand& c) {
 }
 
 
+// A point that could not be finished for a reason other than a stop (a lost MPI rank).
+struct PointFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The attributes that name a point in its group.
 struct PointLabels {
   std::int64_t index = 0;
@@ -233,6 +239,7 @@ bool compute_point(h5::Group& g, const Scenario& s, const sim::Truth& truth, Swe
       o.on_trial = [&](const analysis::TrialRecord& rec) { per_trial->append(rec); };
     }
     const RunResult r = run_monte_carlo(s, truth, o);
+    if (!r.ended_by.empty()) throw PointFailed(r.ended_by);  // e.g. a lost MPI rank: the point is not kept
     if (!r.complete) return false;
     h5::RunMetadata meta;
     meta.version = navmc::version;
@@ -551,8 +558,15 @@ int cmd_sweep(const SweepCommand& c) {
         opt.quiet = c.quiet;
         opt.stop = &stop_flag();
         opt.progress_label = "trials of point " + std::to_string(p) + " [" + std::to_string(p + 1) + "/" + std::to_string(n) + "]";
-        if (!compute_point(g, s, *truth, P.def.method, labels_of(P, p), opt, seconds))
-          return interrupted(p, true);  // the guard removes the copy
+        try {
+          if (!compute_point(g, s, *truth, P.def.method, labels_of(P, p), opt, seconds))
+            return interrupted(p, true);  // the guard removes the copy
+        } catch (const PointFailed& e) {
+          error_line(e.what());
+          std::fprintf(stderr, "navmc: %zu of %zu points are finished in %s; complete the sweep with --resume\n",
+                       n_done, n, P.partial.string().c_str());
+          return kExitRuntime;
+        }
         f.close();
       }
       fs::rename(tmp, P.partial);

@@ -105,7 +105,10 @@ kill | interrupt | term)
   # once, as Slurm does at a time limit or scancel. Open MPI waits
   # odls_base_sigkill_timeout between its signals (default 1 s); 10 s here, as
   # the README advises, so that the bound holds on a loaded machine.
+  # (term: the ranks get SIGTERM themselves; Open MPI's delays only hold up
+  # mpirun's exit afterwards, so its default is kept.)
   export OMPI_MCA_odls_base_sigkill_timeout=10
+  [ "$MODE" = term ] && export OMPI_MCA_odls_base_sigkill_timeout=1
   mkdir "$WORK/out"
   OUT="$WORK/out/long.h5"
   timeout 120 $MPIRUN -np 2 "$NAVMC" run "$HERE/long.yaml" -o "$OUT" --threads 1 >"$WORK/stdout" 2>"$WORK/stderr" &
@@ -204,7 +207,10 @@ sweep_resume)
   "$REF" sweep "$S" --set "$SET" -o "$WORK/ref.h5" --quiet --threads 1 >/dev/null || fail "single-process sweep"
   mkdir "$WORK/out"
   OUT="$WORK/out/sweep.h5"
-  MPIRUN="$MPIRUN -np 2" NAVMC="$NAVMC" SLURM_CPUS_PER_TASK=1 timeout 120 sh "$SCRIPT" "$S" "$OUT" --set "$SET" \
+  # The ranks get SIGTERM themselves (as from Slurm): Open MPI's delays would
+  # only hold up mpirun's exit afterwards, so its default 1 s is used here.
+  MPIRUN="$MPIRUN -np 2" NAVMC="$NAVMC" SLURM_CPUS_PER_TASK=1 OMPI_MCA_odls_base_sigkill_timeout=1 \
+    timeout 120 sh "$SCRIPT" "$S" "$OUT" --set "$SET" \
     >"$WORK/stdout" 2>"$WORK/stderr" &
   JOB=$!
   i=0
