@@ -488,6 +488,13 @@ int cmd_sweep(const SweepCommand& c) {
                    n_done, n, P.partial.string().c_str());
       return kExitInterrupted;
     };
+    // A rank failed or was lost: the finished points stay for --resume.
+    auto failed = [&](const std::string& why) {
+      error_line(why);
+      std::fprintf(stderr, "navmc: %zu of %zu points are finished in %s; complete the sweep with --resume\n", n_done, n,
+                   P.partial.string().c_str());
+      return kExitRuntime;
+    };
     auto report_point = [&](std::size_t p, double seconds) {
       if (c.quiet) return;
       const PointMetrics m = [&] {
@@ -510,11 +517,13 @@ int cmd_sweep(const SweepCommand& c) {
       // points with its threads; rank 0 copies each finished point into the partial.
       if (!c.quiet)
         std::fprintf(stderr, "  %zu points over %d ranks\n", todo.size(), spread->processes());
+      std::vector<std::string> tasks;
+      for (const std::size_t p : todo) tasks.push_back(point_task(P, p, c.threads));
       const auto t0 = std::chrono::steady_clock::now();
       try {
         spread->run(
-            todo.size(), [&](std::size_t i) { return point_task(P, todo[i], c.threads); },
-            [&](std::size_t i) { return run_point_task(point_task(P, todo[i], c.threads), &stop_flag()); },
+            todo.size(), [&](std::size_t i) { return tasks[i]; },
+            [&](std::size_t i) { return run_point_task(tasks[i], &stop_flag()); },
             [&](std::size_t i, std::string&& bytes) {
               insert_points(P, {{todo[i], &bytes}});
               done[todo[i]] = true;
@@ -525,10 +534,7 @@ int cmd_sweep(const SweepCommand& c) {
             },
             &stop_flag());
       } catch (const std::runtime_error& e) {  // a rank failed or was lost: its finished points are kept
-        error_line(e.what());
-        std::fprintf(stderr, "navmc: %zu of %zu points are finished in %s; complete the sweep with --resume\n", n_done,
-                     n, P.partial.string().c_str());
-        return kExitRuntime;
+        return failed(e.what());
       }
       if (n_done < n) {
         std::size_t p = 0;
@@ -562,10 +568,7 @@ int cmd_sweep(const SweepCommand& c) {
           if (!compute_point(g, s, *truth, P.def.method, labels_of(P, p), opt, seconds))
             return interrupted(p, true);  // the guard removes the copy
         } catch (const PointFailed& e) {
-          error_line(e.what());
-          std::fprintf(stderr, "navmc: %zu of %zu points are finished in %s; complete the sweep with --resume\n",
-                       n_done, n, P.partial.string().c_str());
-          return kExitRuntime;
+          return failed(e.what());
         }
         f.close();
       }

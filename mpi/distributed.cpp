@@ -523,6 +523,19 @@ int silent_peer(const std::vector<Peer>& peers, bool (*at_work)(const Peer&), do
   return 0;
 }
 
+// Tells worker w to stop job `job` and send what it finished; false when the
+// send fails (a dead rank: nothing to gather from it).
+bool send_stop(int w, std::int64_t job) {
+  try {
+    Out s;
+    s.i64(job);
+    send(s.bytes(), w, kStop);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 // A finished trial waiting for its turn (relative trial index -> record).
 struct Slot {
   std::unique_ptr<analysis::TrialRecord> rec;
@@ -643,15 +656,9 @@ void coordinate(const std::shared_ptr<Shared>& shared, std::int64_t job, std::si
         int left = 0;
         for (int w = 1; w < size; ++w) {
           const Peer& p = peers[static_cast<std::size_t>(w)];
-          if (p.finished || p.lost) continue;
-          try {
-            Out s;
-            s.i64(job);
-            send(s.bytes(), w, kStop);
-            awaiting[static_cast<std::size_t>(w)] = 1;
-            ++left;
-          } catch (const std::exception&) {  // a dead rank: nothing to gather
-          }
+          if (p.finished || p.lost || !send_stop(w, job)) continue;
+          awaiting[static_cast<std::size_t>(w)] = 1;
+          ++left;
         }
         const auto deadline = Clock::now() + kDrain;
         while (left > 0 && Clock::now() < deadline) {
@@ -978,17 +985,9 @@ void coordinate_tasks(const std::shared_ptr<TaskShared>& shared, std::int64_t jo
           std::lock_guard<std::mutex> lk(sh.m);
           sh.no_more = true;
         }
-        int left = 0;
         for (int w = 1; w < size; ++w) {
-          if (peers[static_cast<std::size_t>(w)].task < 0 || peers[static_cast<std::size_t>(w)].lost) continue;
-          try {
-            Out s;
-            s.i64(job);
-            send(s.bytes(), w, kStop);
-            ++left;
-          } catch (const std::exception&) {
-            peers[static_cast<std::size_t>(w)].task = -1;
-          }
+          Peer& p = peers[static_cast<std::size_t>(w)];
+          if (p.task >= 0 && !p.lost && !send_stop(w, job)) p.task = -1;
         }
         const auto deadline = Clock::now() + kDrain;
         while (busy() && Clock::now() < deadline) {
