@@ -1,5 +1,6 @@
 #include "app/commands.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +22,7 @@
 #include "app/lint.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
+#include "engine/gnss_sky.hpp"
 #ifdef NAVMC_MPI
 #include "mpi/distributed.hpp"
 #endif
@@ -39,7 +42,33 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 
 
-void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
+// The run's sky as the result file stores it (/gnss).
+analysis::h5::GnssSkyData gnss_sky_data(const engine::GnssSky& sky, const sim::GnssSpec& g) {
+  analysis::h5::GnssSkyData d;
+  const std::size_t M = static_cast<std::size_t>(sky.epochs()), S = sky.ids.size();
+  d.time = sky.time;
+  d.ids.assign(sky.ids.begin(), sky.ids.end());
+  d.azimuth.assign(M * S, std::numeric_limits<double>::quiet_NaN());
+  d.elevation.assign(M * S, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t j = 0; j < M; ++j) {
+    d.satellites.push_back(sky.visible_count(static_cast<int>(j)));
+    const nav::Dop& p = sky.dop[j];
+    d.dop.insert(d.dop.end(), {p.gdop, p.pdop, p.hdop, p.vdop, p.tdop});
+    for (int i = sky.first[j]; i < sky.first[j + 1]; ++i) {
+      const auto col = static_cast<std::size_t>(
+          std::lower_bound(sky.ids.begin(), sky.ids.end(), sky.satellite[static_cast<std::size_t>(i)].id) -
+          sky.ids.begin());
+      d.azimuth[j * S + col] = sky.azimuth[static_cast<std::size_t>(i)];
+      d.elevation[j * S + col] = sky.elevation[static_cast<std::size_t>(i)];
+    }
+  }
+  d.min_satellites = sky.min_satellites(g);
+  d.max_pdop = sky.max_pdop(g);
+  return d;
+}
+
+void print_summary(const Scenario& s, const RunResult& r, const fs::path& out,
+                   const analysis::h5::GnssSkyData* sky = nullptr) {
   const analysis::RunSummary& m = r.summary;
   std::printf("\nnavmc run: %s  (%lld of %lld trials%s, %.2f s, %.1f trials/s)\n", s.name.c_str(),
               static_cast<long long>(r.trials_done), static_cast<long long>(r.trials_requested),
@@ -61,6 +90,10 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out) {
     std::printf("  %-38s %12.4g  [%.4g, %.4g]\n", "mean NIS (95% bounds)", m.mean_nis, m.mean_nis_bounds.lower,
                 m.mean_nis_bounds.upper);
     std::printf("  %-38s %11.1f %%\n", "epochs with mean NIS in 95% bounds", 100.0 * m.nis_inside_share);
+  }
+  if (sky) {
+    std::printf("  %-38s %12lld\n", "fewest visible satellites", static_cast<long long>(sky->min_satellites));
+    std::printf("  %-38s %12.4g\n", "largest PDOP", sky->max_pdop);
   }
   std::printf("  %-38s %12lld\n", "rejected GNSS updates", static_cast<long long>(m.rejected_updates));
   std::printf("  %-38s %12lld\n", "saturated IMU samples", static_cast<long long>(m.saturated_samples));
@@ -196,9 +229,10 @@ int cmd_run(const RunCommand& c) {
     meta.trials_requested = r.trials_requested;
     meta.complete = r.complete;
     for (const auto& o : s.gnss.outages) meta.outages.push_back({o.start, o.start + o.duration});
+    if (s.gnss.enabled && s.gnss.uses_satellites()) meta.gnss = gnss_sky_data(engine::make_gnss_sky(s, truth), s.gnss);
     analysis::h5::write_run(file->root(), *r.stats, r.summary, meta);
     file->commit();
-    if (!c.quiet) print_summary(s, r, out);
+    if (!c.quiet) print_summary(s, r, out, meta.gnss ? &*meta.gnss : nullptr);
     int status = kExitOk;
     if (c.check || s.has_checks) {
       const auto checks = s.has_checks ? s.checks : analysis::default_checks(s.gnss.enabled);

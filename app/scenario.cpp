@@ -245,7 +245,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   s.imu = parse_imu(imu_node);
   const std::optional<Node> gnss_node = root.get("gnss");
   if (gnss_node) {
-    s.gnss = parse_gnss(*gnss_node);
+    s.gnss = parse_gnss(*gnss_node, fs::path(source_file).parent_path().string());
   } else {
     s.gnss.enabled = false;
   }
@@ -308,7 +308,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   const Node model = f["model"];
   model.check_keys({"imu", "gnss", "initial_errors"});
   fs_.model_imu = parse_imu(model["imu"]);
-  fs_.model_gnss = model.get("gnss") ? parse_gnss(model["gnss"]) : s.gnss;
+  fs_.model_gnss = model.get("gnss") ? parse_gnss(model["gnss"], fs::path(s.source_file).parent_path().string()) : s.gnss;
   fs_.model_initial = parse_initial_errors(model.get("initial_errors"));
   if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
     model["imu"].fail("the filter's IMU rate must equal the IMU's rate");

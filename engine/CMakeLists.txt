@@ -4,6 +4,7 @@
 # analysis (metrics); never the command line, YAML or MPI.
 add_library(navmc_engine
   scenario.cpp
+  gnss_sky.cpp
   beliefs.cpp
   trial.cpp
   ensemble.cpp

@@ -364,6 +364,10 @@ void check_covariance_scenario(const Scenario& s) {
   if (s.filter.options.discretization == nav::Discretization::van_loan)
     throw std::invalid_argument(
         "filter.discretization: van_loan is not available to the covariance analysis; use trapezoidal");
+  if (s.gnss.enabled && s.gnss.uses_satellites())
+    throw std::invalid_argument(
+        "gnss.solution: least_squares is not available to the covariance analysis yet (its fixes carry "
+        "per-satellite errors correlated over time); use method: monte_carlo");
 }
 
 namespace {

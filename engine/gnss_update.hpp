@@ -8,6 +8,7 @@
 #include "engine/beliefs.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
+#include "sim/gnss/gnss_model.hpp"
 
 namespace navmc::engine {
 
@@ -23,6 +24,20 @@ nav::UpdateResult fuse_gnss_fix(nav::InsGnssFilter<N>& filter, const FilterBelie
     return filter.update_position_velocity(r_ea_e, v_ea_e, R);
   }
   return filter.update_position(r_ea_e, ned_to_ecef_covariance(C_e_n, beliefs.gnss_position_var_ned));
+}
+
+/// A receiver's own fix (gnss.solution: least_squares) fused with the
+/// covariance the receiver reports with it (ECEF).
+template <int N>
+nav::UpdateResult fuse_receiver_fix(nav::InsGnssFilter<N>& filter, const FilterBeliefs& beliefs,
+                                    const sim::GnssFix& fix) {
+  if (beliefs.fuse_velocity) {
+    Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Zero();
+    R.block<3, 3>(0, 0) = fix.R_position_e;
+    R.block<3, 3>(3, 3) = fix.R_velocity_e;
+    return filter.update_position_velocity(fix.r_ea_e, fix.v_ea_e, R);
+  }
+  return filter.update_position(fix.r_ea_e, fix.R_position_e);
 }
 
 }  // namespace navmc::engine

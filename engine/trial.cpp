@@ -30,7 +30,7 @@ nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& 
 }
 
 TrialContext::TrialContext(const Scenario& s, const sim::Truth& t)
-    : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)) {}
+    : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)), sky(make_gnss_sky(s, t)) {}
 
 analysis::EnsembleLayout make_layout(const Scenario& s) {
   analysis::EnsembleLayout L;

@@ -10,6 +10,7 @@
 
 #include "analysis/metrics/ensemble.hpp"
 #include "engine/beliefs.hpp"
+#include "engine/gnss_sky.hpp"
 #include "engine/scenario.hpp"
 #include "sim/random/rng.hpp"
 #include "sim/trajectory/truth.hpp"
@@ -28,6 +29,7 @@ struct TrialContext {
   const sim::Truth& truth;
   FilterBeliefs beliefs;
   analysis::EnsembleLayout layout;
+  GnssSky sky;  // the satellites each GNSS epoch sees (empty unless gnss.solution: least_squares)
 };
 
 /// A trial's initial INS state: truth0 plus value + sigma n per NED axis

@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "nav/filter/kalman.hpp"
 #include "nav/ins/error_state.hpp"
 #include "sim/gnss/gnss_model.hpp"
+#include "sim/gnss/satellite_receiver.hpp"
 #include "sim/imu/imu_model.hpp"
 #include "sim/random/rng.hpp"
 
@@ -80,14 +83,16 @@ class Trial {
   using Covariance = Eigen::Matrix<double, N, N>;
 
   Trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec)
-      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), rec_(rec),
+      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), rec_(rec),
         // Random streams of this trial: fixed by (seed, trial, stream) only.
         rng_init_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::initial_errors),
         rng_imu_const_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_turn_on),
         rng_imu_run_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_in_run),
         rng_gnss_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_noise),
+        rng_sat_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_satellites),
         imu_(s_.imu, sim::draw_imu_errors(s_.imu, rng_imu_const_), 1.0 / s_.imu.rate_hz, rng_imu_run_),
         gnss_(s_.gnss, rng_gnss_),
+        sat_rx_(s_.gnss, s_.filter.model_gnss.ranging, rng_sat_),
         filter_(make_filter()) {
     rec_.reset();
     rec_.trial = static_cast<int>(trial);
@@ -107,9 +112,11 @@ class Trial {
                   initial_covariance<N>(beliefs_.prior, C_e_n0, nav::state_layout(beliefs_.config)),
                   nav::ImuErrorEstimate{});
   }
-  // A GNSS fix at step k, fused with the noise the filter believes (resolved
-  // in ECEF at the filter's own position). Returns the NIS.
-  double gnss_update(std::int64_t k, double t);
+  // A GNSS fix at step k (GNSS epoch j = k / steps_per_gnss - 1), fused with
+  // the noise the filter believes (resolved in ECEF at the filter's own
+  // position), or the receiver's own covariance (least_squares). Returns the
+  // NIS, or nullopt when the receiver has no fix (fewer than 4 satellites).
+  std::optional<double> gnss_update(std::int64_t k, double t, int j);
   // The statistics of step k into epoch `epoch` of the record; false when the
   // filter or the epoch's numbers are not healthy (diverged).
   bool record_epoch(std::int64_t k, int epoch);
@@ -124,10 +131,14 @@ class Trial {
   const Scenario& s_;
   const sim::Truth& truth_;
   const FilterBeliefs& beliefs_;
+  const GnssSky& sky_;
   analysis::TrialRecord& rec_;
-  sim::Rng rng_init_, rng_imu_const_, rng_imu_run_, rng_gnss_;
+  sim::Rng rng_init_, rng_imu_const_, rng_imu_run_, rng_gnss_, rng_sat_;
   sim::ImuSensor imu_;
   sim::GnssReceiver gnss_;
+  sim::SatelliteFixReceiver sat_rx_;
+  nav::SatelliteSet visible_;                                // this epoch's satellites (no heap per epoch)
+  std::array<double, nav::kMaxSatellites> elevations_{};     // and their elevations [rad]
   Filter filter_;
   std::array<int, kErrorGroupCount> slot_{};  // index of each group in rec_ (-1: not recorded)
 };
@@ -140,6 +151,7 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
   const std::int64_t gnss_every = s_.gnss.enabled ? s_.steps_per_gnss() : 0;
   const int epochs = static_cast<int>(rec_.error.front().rows());
   int epoch = 0;
+  int gnss_epoch_index = 0;  // j of the GNSS epoch at next_gnss (GnssSky order)
   // The next GNSS and statistics steps (counters: no integer division per IMU step).
   std::int64_t next_gnss = gnss_every, next_out = 0;
   for (std::int64_t k = 0; k <= steps; ++k) {
@@ -155,10 +167,16 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
     const bool statistics_epoch = output_epoch && epoch < epochs;
     // 1. GNSS update at this step.
     const bool gnss_epoch = gnss_every > 0 && k == next_gnss;  // k % gnss_every == 0, k > 0
-    if (gnss_epoch) next_gnss += gnss_every;
+    const int j = gnss_epoch_index;
+    if (gnss_epoch) {
+      next_gnss += gnss_every;
+      ++gnss_epoch_index;
+    }
     if (gnss_epoch && !s_.gnss.in_outage(t)) {
-      const double nis = gnss_update(k, t);
-      if (rec_.nis_count < rec_.nis.size()) rec_.add_nis(t, nis);
+      const std::optional<double> fused = gnss_update(k, t, j);
+      const double nis = fused ? *fused : 0.0;
+      if (rec_.nis_count < rec_.nis.size())
+        rec_.add_nis(t, fused ? nis : std::numeric_limits<double>::quiet_NaN());
       // (a statistics epoch at this step checks the same P below, and shares its factor with the NEES)
       if (!std::isfinite(nis) || (!statistics_epoch && !filter_healthy(filter_))) {
         rec_.mark_diverged(epoch);
@@ -186,8 +204,15 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
 }
 
 template <int N>
-double Trial<N>::gnss_update(std::int64_t k, double t) {
-  const sim::GnssFix fix = gnss_.measure(t, truth_.state(k), truth_.w_ib_b[static_cast<std::size_t>(k)]);
+std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
+  const Vector3d& w_ib_b = truth_.w_ib_b[static_cast<std::size_t>(k)];
+  if (s_.gnss.uses_satellites()) {
+    sky_.visible(j, visible_, elevations_);
+    sim::GnssFix fix;
+    if (!sat_rx_.measure(t, truth_.state(k), w_ib_b, visible_, elevations_, fix)) return std::nullopt;
+    return fuse_receiver_fix<N>(filter_, beliefs_, fix).nis;
+  }
+  const sim::GnssFix fix = gnss_.measure(t, truth_.state(k), w_ib_b);
   return fuse_gnss_fix<N>(filter_, beliefs_, fix.r_ea_e, fix.v_ea_e).nis;
 }
 

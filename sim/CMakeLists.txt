@@ -16,6 +16,11 @@ add_library(navmc_sim
   imu/imu_allan.cpp
   # gnss/: GNSS receiver (loosely coupled fixes, lever arm, noise, outages)
   gnss/gnss_model.cpp
+  # gnss/: satellites (issue 19): constellation (nominal, YUMA almanac), visibility, ranging errors
+  gnss/constellation.cpp
+  gnss/visibility.cpp
+  gnss/ranging_errors.cpp
+  gnss/satellite_receiver.cpp
 )
 add_library(navmc::sim ALIAS navmc_sim)
 target_include_directories(navmc_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

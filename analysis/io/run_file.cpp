@@ -152,6 +152,21 @@ void write_run(Group& root, const EnsembleAccumulator& acc, const RunSummary& su
   }
   Dataset ov = root.write("outages", outages.data(), {meta.outages.size(), 2});
   ov.set_attr("units", "s");
+  if (meta.gnss) write_gnss_sky(root, *meta.gnss);
+}
+
+void write_gnss_sky(Group& group, const GnssSkyData& sky) {
+  Group g = group.require_group("gnss");
+  const std::size_t M = sky.time.size(), S = sky.ids.size();
+  g.set_attr("min_satellites", sky.min_satellites);
+  g.set_attr("max_pdop", sky.max_pdop);
+  g.write("time", sky.time).set_attr("units", "s");
+  g.write_int64("satellites", sky.satellites.data(), {M});
+  Dataset dop = g.write("dop", sky.dop.data(), {M, 5});
+  dop.set_attr("columns", std::vector<std::string>{"GDOP", "PDOP", "HDOP", "VDOP", "TDOP"});
+  g.write_int64("satellite_ids", sky.ids.data(), {S});
+  g.write("azimuth", sky.azimuth.data(), {M, S}).set_attr("units", "rad");
+  g.write("elevation", sky.elevation.data(), {M, S}).set_attr("units", "rad");
 }
 
 // ---------------------------------------------------------------- TrialWriter

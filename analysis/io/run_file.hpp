@@ -20,6 +20,15 @@
 //   summary              group; attributes = RunSummary (see write_summary)
 //   diverged             (D x 2) int64: trial index, epoch index (D may be 0)
 //   outages              (P x 2) outage windows [start, end], seconds since start
+//   gnss/                group, only when the receiver uses satellites (gnss.solution:
+//                        least_squares); geometry of the truth, the same in every trial;
+//                        attributes min_satellites (int64), max_pdop (double; inf when
+//                        an epoch outside the outages has fewer than 4 satellites)
+//   gnss/time            (M) GNSS epochs [s]
+//   gnss/satellites      (M) int64 visible satellites
+//   gnss/dop             (M x 5) GDOP, PDOP, HDOP, VDOP, TDOP (attribute columns); NaN below 4
+//   gnss/satellite_ids   (S) int64 every satellite of the constellation
+//   gnss/azimuth, gnss/elevation (M x S) [rad] at the true antenna, NaN where not visible
 //   trials/<q>           (N x K x m) per-trial errors, chunked + deflate (TrialWriter)
 //   trials/trial         (N) int64 trial index of each row; trials/status (N) int64 0 ok, 1 diverged
 #pragma once
@@ -36,6 +45,20 @@
 
 namespace navmc::analysis::h5 {
 
+/// The sky of a run (/gnss above), as plain arrays (row-major matrices).
+struct GnssSkyData {
+  std::vector<double> time;                // (M) [s]
+  std::vector<std::int64_t> satellites;    // (M)
+  std::vector<double> dop;                 // (M x 5)
+  std::vector<std::int64_t> ids;           // (S)
+  std::vector<double> azimuth, elevation;  // (M x S) [rad], NaN where not visible
+  std::int64_t min_satellites = 0;
+  double max_pdop = 0.0;
+};
+
+/// Writes /gnss (GnssSkyData) into `group`.
+void write_gnss_sky(Group& group, const GnssSkyData& sky);
+
 /// Plain description of a run, written with its statistics.
 struct RunMetadata {
   std::string version;                  ///< navmc version string
@@ -47,6 +70,7 @@ struct RunMetadata {
   std::optional<bool> complete;
   std::map<std::string, std::string> attributes;  ///< extra root string attributes
   std::vector<std::array<double, 2>> outages;     ///< GNSS outage windows [start, end] [s]
+  std::optional<GnssSkyData> gnss;                ///< the sky (/gnss), when the receiver uses satellites
 };
 
 /// Current UTC time as "YYYY-MM-DDTHH:MM:SSZ".

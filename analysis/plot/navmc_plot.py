@@ -4,7 +4,8 @@
 usage: navmc_plot.py RESULT.h5 [-o DIR] [--trials N] [--points]
 
 The kind of file is detected from its contents:
-  run    has /errors                (layout: analysis/io/run_file.hpp)
+  run    has /errors                (layout: analysis/io/run_file.hpp); with the optional
+                                    /gnss group also gnss_dop.png and gnss_sky.png
   allan  has /tau and /gyro/adev    (/tau (M), /{gyro,accel}/{adev,theory} (M x 3))
   sweep  has /sweep/table           (a group of 1-D columns with attribute `varied`, or a
                                      compound dataset) and /points/NNN laid out like runs
@@ -232,6 +233,9 @@ def plot_run(g, outdir, title, written, max_trials=5, prefix=""):
             fig.tight_layout()
             save(fig, os.path.join(outdir, f"{prefix}nis.png"), written)
 
+    if "gnss" in g and isinstance(g["gnss"], h5py.Group):
+        plot_gnss(g["gnss"], outdir, title, written, prefix)
+
 
 def plot_consistency(ax, t, values, ds, label, marker=False):
     dof = attr_float(ds, "dof")
@@ -250,6 +254,141 @@ def plot_consistency(ax, t, values, ds, label, marker=False):
     share = attr_float(ds, "inside_share")
     ax.set_ylabel(label if not np.isfinite(share) else f"{label}\n({100 * share:.0f}% inside)")
     ax.grid(True, alpha=0.3, which="both")
+
+
+# ---------------------------------------------------------------- GNSS geometry
+
+DOP_COLUMNS = ["GDOP", "PDOP", "HDOP", "VDOP", "TDOP"]
+DOP_CLIP = 100.0  # a DOP above this is drawn at the top of the axis (marked), not to scale
+
+
+def _low_satellite_spans(t, low):
+    """[start, end] of each run of consecutive epochs flagged in `low`; an epoch lasts
+    until the next one (the last one a median epoch interval)."""
+    step = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    spans, k = [], 0
+    while k < t.size:
+        if not low[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < t.size and low[j + 1]:
+            j += 1
+        end = t[j + 1] if j + 1 < t.size else t[j] + step
+        spans.append((t[k], end))
+        k = j + 1
+    return spans
+
+
+def plot_gnss(gg, outdir, title, written, prefix=""):
+    """/gnss (computed on the truth): satellite count and DOPs over time, and a sky plot."""
+    if "time" not in gg or gg["time"].shape[0] == 0:
+        return
+    t_raw = np.asarray(gg["time"][...], dtype=float).reshape(-1)
+    m = t_raw.size
+    t, tlabel, _ = time_axis(t_raw)
+    sats = np.asarray(gg["satellites"][...], dtype=float).reshape(-1)[:m] \
+        if "satellites" in gg else None
+    dop, dop_names = None, []
+    if "dop" in gg:
+        dop = np.asarray(gg["dop"][...], dtype=float).reshape(m, -1)
+        dop_names = [c.upper() for c in attr_list(gg["dop"], "columns")] or \
+            DOP_COLUMNS[:dop.shape[1]]
+
+    # 1. Visible satellites (step) and DOPs over time.
+    if sats is not None or dop is not None:
+        rows = (sats is not None) + (dop is not None)
+        fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(9, 2.6 * rows + 1.2),
+                                 squeeze=False)
+        axes = axes[:, 0]
+        if sats is not None:
+            low = np.isfinite(sats) & (sats < 4)
+            for ax in axes:
+                for i, (a, b) in enumerate(_low_satellite_spans(t, low)):
+                    ax.axvspan(a, b, color="tab:orange", alpha=0.2, lw=0, zorder=0,
+                               label="< 4 satellites" if i == 0 else None)
+            ax = axes[0]
+            ax.step(t, sats, where="post", color="tab:blue", lw=1.4, label="visible satellites")
+            ax.axhline(4, color="0.3", lw=0.9, ls="--", label="4 (minimum for a fix)")
+            finite = sats[np.isfinite(sats)]
+            top = max(finite.max() if finite.size else 0.0, 4.0)
+            ax.set_ylim(-0.5, top + 1.5)
+            ax.yaxis.get_major_locator().set_params(integer=True)
+            ax.set_ylabel("satellites")
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="lower left", fontsize=8, ncol=3, framealpha=0.85)
+        if dop is not None:
+            ax = axes[-1]
+            colors = {"GDOP": "tab:red", "PDOP": "tab:purple", "HDOP": "tab:green",
+                      "VDOP": "tab:blue"}
+            shown = [(n, dop_names.index(n)) for n in ("GDOP", "PDOP", "HDOP", "VDOP")
+                     if n in dop_names and dop_names.index(n) < dop.shape[1]]
+            values = np.concatenate([dop[:, j] for _, j in shown]) if shown else np.array([])
+            good = values[np.isfinite(values) & (values > 0)]
+            clipped_any = False
+            for n, j in shown:
+                y = dop[:, j]
+                over = np.isfinite(y) & (y > DOP_CLIP)
+                ax.plot(t, np.where(over, DOP_CLIP, y), color=colors[n], lw=1.2, label=n)
+                if over.any():
+                    clipped_any = True
+                    ax.plot(t[over], np.full(int(over.sum()), DOP_CLIP), ls="none", marker="^",
+                            ms=5, color=colors[n])
+            if good.size:
+                lo, hi = good.min(), min(good.max(), DOP_CLIP)
+                if hi / lo > 10:  # a spike: log axis keeps the nominal DOPs readable
+                    ax.set_yscale("log")
+                    ax.set_ylim(lo / 1.5, hi * 1.5)
+                else:
+                    ax.set_ylim(0, hi * 1.15)
+            ax.set_ylabel(f"DOP\n(clipped at {DOP_CLIP:g}, ▲)" if clipped_any else "DOP")
+            ax.grid(True, alpha=0.3, which="both")
+            ax.legend(loc="upper left", fontsize=8, ncol=5, framealpha=0.85)
+        axes[-1].set_xlabel(tlabel)
+        fig.suptitle(f"{title}: GNSS visible satellites and dilution of precision")
+        fig.tight_layout()
+        save(fig, os.path.join(outdir, f"{prefix}gnss_dop.png"), written)
+
+    # 2. Sky plot: north up, azimuth clockwise, radius 90 - elevation [deg].
+    if "azimuth" not in gg or "elevation" not in gg:
+        return
+    az = np.asarray(gg["azimuth"][...], dtype=float).reshape(m, -1)
+    el = np.asarray(gg["elevation"][...], dtype=float).reshape(m, -1)
+    n_sat = az.shape[1]
+    ids = np.asarray(gg["satellite_ids"][...]).reshape(-1) if "satellite_ids" in gg \
+        else np.arange(1, n_sat + 1)
+    fig = plt.figure(figsize=(7.5, 7.5))
+    ax = fig.add_subplot(1, 1, 1, projection="polar")
+    ax.set_theta_zero_location("N")
+    ax.set_theta_direction(-1)
+    cmap = plt.get_cmap("tab20")  # the ten dark colours first, then the light ones
+    drawn = 0
+    for s in range(n_sat):
+        vis = np.isfinite(az[:, s]) & np.isfinite(el[:, s])
+        if not vis.any():
+            continue
+        theta = np.where(vis, az[:, s], np.nan)
+        r = np.where(vis, np.clip(90.0 - el[:, s] / DEG, 0.0, 90.0), np.nan)
+        col = cmap((2 * drawn) % 20 + (drawn // 10) % 2)
+        ax.plot(theta, r, color=col, lw=1.6)
+        k = np.flatnonzero(vis)
+        ax.plot(theta[k[0]], r[k[0]], ls="none", marker="o", ms=3, color=col, mfc="white")
+        ax.plot(theta[k[-1]], r[k[-1]], ls="none", marker="o", ms=6, color=col)
+        label = str(int(ids[s])) if s < ids.size else str(s)
+        ax.annotate(label, (theta[k[-1]], r[k[-1]]), xytext=(4, 4),
+                    textcoords="offset points", fontsize=9, color=col, fontweight="bold")
+        drawn += 1
+    ax.set_rlim(0, 90)
+    ax.set_rticks([0, 30, 60, 90])
+    ax.set_yticklabels(["90°", "60°", "30°", "0°"], fontsize=8)
+    ax.set_rlabel_position(157.5)
+    ax.set_xticks(np.arange(0, 2 * math.pi, math.pi / 4))
+    ax.set_xticklabels(["N", "NE", "E", "SE", "S", "SW", "W", "NW"])
+    ax.grid(True, alpha=0.4)
+    ax.set_title(f"{title}: GNSS sky plot\n{drawn} of {n_sat} satellites seen "
+                 f"(track from ○ to ●, labelled by id; radius: elevation)", fontsize=10)
+    fig.tight_layout()
+    save(fig, os.path.join(outdir, f"{prefix}gnss_sky.png"), written)
 
 
 # ---------------------------------------------------------------- Allan

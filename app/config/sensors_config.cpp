@@ -1,6 +1,8 @@
 #include "app/config/sensors_config.hpp"
 
 #include <cmath>
+#include <exception>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -8,6 +10,8 @@
 #include "app/config/units.hpp"
 
 namespace navmc::app {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -222,22 +226,121 @@ sim::ImuSpec parse_imu(const Node& imu) {
   return spec;
 }
 
-sim::GnssSpec parse_gnss(const Node& gnss) {
+namespace {
+// Dimensions of the receiver clock's noise PSDs (Groves 14.2.7).
+constexpr Dim kPhasePsd{4, -2, 0};      // S_cphi [m^2/s]
+constexpr Dim kFrequencyPsd{4, -6, 0};  // S_cf [m^2/s^3]
+
+double nonneg_scalar(const Node& n, const Dim& d) {
+  const double v = n.quantity(d);
+  if (!(v >= 0.0)) n.fail("must be >= 0");
+  return v;
+}
+
+// The satellite keys of gnss: (solution least_squares): constellation,
+// visibility and the per-satellite ranging errors.
+void parse_satellites(const Node& gnss, const std::string& scenario_dir, sim::GnssSpec& s) {
+  double time_offset = 0.0, longitude_offset = 0.0;
+  if (auto t = gnss.get("constellation_time_offset")) time_offset = t->quantity(dims::time);
+  if (auto l = gnss.get("constellation_longitude_offset")) longitude_offset = l->quantity(dims::angle);
+  s.constellation = sim::nominal_constellation(time_offset, longitude_offset);
+  if (auto c = gnss.get("constellation")) {
+    if (c->is_scalar()) {
+      (void)c->choice({"nominal"});
+    } else {
+      c->expect_map();
+      c->check_keys({"almanac"});
+      const Node a = (*c)["almanac"];
+      fs::path file = a.string();
+      if (file.is_relative() && !scenario_dir.empty()) file = fs::path(scenario_dir) / file;
+      if (gnss.has("constellation_longitude_offset"))
+        (*gnss.get("constellation_longitude_offset")).fail("a longitude offset applies to the nominal constellation only");
+      try {
+        s.constellation = sim::read_yuma_almanac(file.string(), time_offset);
+      } catch (const std::exception& e) {
+        a.fail(e.what());
+      }
+    }
+  }
+  if (auto m = gnss.get("elevation_mask"))
+    s.visibility.elevation_mask = m->quantity_in(dims::angle, -90.0 * nav::units::deg, 90.0 * nav::units::deg);
+  if (auto p = gnss.get("pdop_mask")) {
+    s.pdop_mask = p->quantity(dims::none);
+    if (!(s.pdop_mask > 0.0)) p->fail("pdop_mask must be > 0");
+  }
+  if (auto u = gnss.get("urban_canyon")) {
+    u->expect_map();
+    u->check_keys({"street_width", "building_height"});
+    s.visibility.canyon = true;
+    const Node w = (*u)["street_width"];
+    s.visibility.street_width = w.quantity(dims::length);
+    if (!(s.visibility.street_width > 0.0)) w.fail("street_width must be > 0");
+    s.visibility.building_height = nonneg_scalar((*u)["building_height"], dims::length);
+  }
+  sim::RangingErrorSpec& r = s.ranging;
+  if (auto v = gnss.get("signal_in_space")) r.sis_sigma = nonneg_scalar(*v, dims::length);
+  if (auto v = gnss.get("ionosphere")) r.zenith_iono_sigma = nonneg_scalar(*v, dims::length);
+  if (auto v = gnss.get("troposphere")) r.zenith_tropo_sigma = nonneg_scalar(*v, dims::length);
+  if (auto v = gnss.get("code_noise")) r.code_noise_sigma = nonneg_scalar(*v, dims::length);
+  if (auto v = gnss.get("range_rate_noise")) r.range_rate_noise_sigma = nonneg_scalar(*v, dims::velocity);
+  if (auto m = gnss.get("multipath")) {
+    m->expect_map();
+    m->check_keys({"sigma", "correlation_time"});
+    if (auto v = m->get("sigma")) r.multipath.sigma = nonneg_scalar(*v, dims::length);
+    if (auto t = m->get("correlation_time")) {
+      r.multipath.correlation_time = t->quantity(dims::time);
+      if (!(r.multipath.correlation_time > 0.0)) t->fail("correlation_time must be > 0");
+    } else if (r.multipath.sigma > 0.0) {
+      m->fail("a sigma > 0 needs a correlation_time");
+    }
+  }
+  if (auto c = gnss.get("receiver_clock")) {
+    c->expect_map();
+    c->check_keys({"offset", "drift", "phase_psd", "frequency_psd"});
+    auto term = [](const Node& n, const Dim& d, double& value, double& sigma) {
+      n.expect_map();
+      n.check_keys({"sigma", "value"});
+      if (auto v = n.get("value")) value = v->quantity(d);
+      if (auto v = n.get("sigma")) sigma = nonneg_scalar(*v, d);
+    };
+    if (auto o = c->get("offset")) term(*o, dims::length, r.clock.offset, r.clock.offset_sigma);
+    if (auto d = c->get("drift")) term(*d, dims::velocity, r.clock.drift, r.clock.drift_sigma);
+    if (auto p = c->get("phase_psd")) r.clock.phase_psd = nonneg_scalar(*p, kPhasePsd);
+    if (auto f = c->get("frequency_psd")) r.clock.frequency_psd = nonneg_scalar(*f, kFrequencyPsd);
+  }
+}
+}  // namespace
+
+sim::GnssSpec parse_gnss(const Node& gnss, const std::string& scenario_dir) {
   gnss.expect_map();
   gnss.check_keys({"enabled", "rate", "position_noise", "velocity_noise", "velocity", "lever_arm", "outages",
-                   "correlated_position_error"});
+                   "correlated_position_error", "solution", "constellation", "constellation_time_offset",
+                   "constellation_longitude_offset", "elevation_mask", "pdop_mask", "urban_canyon", "signal_in_space",
+                   "ionosphere", "troposphere", "code_noise", "range_rate_noise", "multipath", "receiver_clock"});
   sim::GnssSpec s;
   if (auto e = gnss.get("enabled")) s.enabled = e->boolean();
   if (auto v = gnss.get("velocity")) s.velocity = v->boolean();
+  if (auto so = gnss.get("solution"))
+    s.solution = so->choice({"fix", "least_squares"}) == "fix" ? sim::GnssSolution::fix
+                                                               : sim::GnssSolution::least_squares;
   if (s.enabled || gnss.has("rate")) {
     const Node rate = gnss["rate"];
     s.rate_hz = rate.quantity(dims::frequency);
     if (!(s.rate_hz > 0.0)) rate.fail("the GNSS rate must be > 0");
   }
-  if (s.enabled || gnss.has("position_noise"))
+  const bool fix = !s.uses_satellites();
+  if ((s.enabled && fix) || gnss.has("position_noise"))
     s.position_noise = nonneg_vector(gnss["position_noise"], dims::length, "position_noise");
-  if ((s.enabled && s.velocity) || gnss.has("velocity_noise"))
+  if ((s.enabled && fix && s.velocity) || gnss.has("velocity_noise"))
     s.velocity_noise = nonneg_vector(gnss["velocity_noise"], dims::velocity, "velocity_noise");
+  if (s.uses_satellites()) {
+    parse_satellites(gnss, scenario_dir, s);
+  } else {
+    for (const char* key : {"constellation", "constellation_time_offset", "constellation_longitude_offset",
+                            "elevation_mask", "pdop_mask", "urban_canyon", "signal_in_space", "ionosphere", "troposphere",
+                            "code_noise", "range_rate_noise", "multipath", "receiver_clock"})
+      if (auto k = gnss.get(key)) k->fail(std::string(key) + " needs gnss.solution: least_squares (satellites)");
+  }
   if (auto l = gnss.get("lever_arm")) s.lever_arm_b = l->vector3(dims::length, false);
   if (auto c = gnss.get("correlated_position_error"))
     gauss_markov(*c, dims::length, s.correlated_position_error.sigma, s.correlated_position_error.correlation_time);

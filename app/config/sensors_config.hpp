@@ -44,7 +44,7 @@
 namespace navmc::app {
 
 sim::ImuSpec parse_imu(const Node& imu);
-sim::GnssSpec parse_gnss(const Node& gnss);
+sim::GnssSpec parse_gnss(const Node& gnss, const std::string& scenario_dir = "");
 
 /// Checks that need the rest of the scenario, reported at the gnss keys: the
 /// GNSS rate at most the IMU rate and dividing it (integer IMU steps per fix),

@@ -30,6 +30,9 @@
 #include <vector>
 
 #include "nav/ins/mechanization.hpp"
+#include "sim/gnss/constellation.hpp"
+#include "sim/gnss/ranging_errors.hpp"
+#include "sim/gnss/visibility.hpp"
 #include "sim/random/rng.hpp"
 
 namespace navmc::sim {
@@ -47,8 +50,23 @@ struct CorrelatedPositionError {
   double correlation_time = 0.0;      // [s]; > 0 when any sigma > 0
 };
 
+/// What the receiver hands the filter (gnss.solution).
+enum class GnssSolution {
+  fix,            // an abstract position/velocity fix with the NED noise below (default)
+  least_squares,  // the receiver's own least-squares fix from the visible satellites
+                  // (sim/gnss/satellite_receiver.hpp), with its covariance (H^T W H)^-1
+};
+
 /// The GNSS receiver of a scenario (plain struct, SI).
 struct GnssSpec {
+  GnssSolution solution = GnssSolution::fix;
+  // Satellites (solution least_squares): constellation, visibility and the
+  // per-satellite ranging errors (defaults: Groves' demos, ranging_errors.hpp).
+  Constellation constellation = nominal_constellation();
+  VisibilitySpec visibility;
+  RangingErrorSpec ranging;
+  double pdop_mask = 25.0;  // no least-squares fix above this PDOP [-] (u-blox's default mask)
+  bool uses_satellites() const { return solution == GnssSolution::least_squares; }
   bool enabled = true;                         // false: no fixes at all (free inertial)
   double rate_hz = 1.0;                        // fix rate [Hz]
   Vector3d position_noise = Vector3d::Zero();  // white position noise, 1-sigma N, E, D [m]

@@ -4,12 +4,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "analysis/io/h5.hpp"
 #include "tests/analysis/run_fixture.hpp"
@@ -171,6 +176,99 @@ TEST(Plot, SweepFileWithCategoricalAndNumericParameters) {
                 " > /dev/null"),
             0);
   EXPECT_EQ(pngs_in(dir / "png2").size(), 2u);
+}
+
+// The optional /gnss group of a run file (geometry on the truth): a hand-built sky of six
+// satellites over 40 epochs, one never visible, with 3 satellites at epochs 15..19.
+void add_gnss_group(const fs::path& file) {
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  constexpr std::size_t M = 40, S = 6;
+  const std::vector<std::int64_t> ids = {2, 5, 9, 14, 21, 30};
+  // Per satellite: azimuth and elevation [deg] at the first and the last epoch.
+  const double track[S][4] = {{10, 70, 60, 50},   {120, 40, 150, 20}, {200, 30, 230, 60},
+                              {300, 15, 320, 5},  {250, 5, 240, 25},  {90, -20, 100, -10}};
+  auto visible = [](std::size_t k, std::size_t s) {
+    const bool masked = k >= 15 && k < 20;  // 0.5 s behind an obstacle
+    switch (s) {
+      case 1: return !masked;
+      case 3: return k < 30;  // sets
+      case 4: return k >= 10 && !masked;  // rises
+      case 5: return false;  // below the horizon throughout
+      default: return true;
+    }
+  };
+  std::vector<double> time, az(M * S, nan), el(M * S, nan), dop(M * 5, nan);
+  std::vector<std::int64_t> count;
+  for (std::size_t k = 0; k < M; ++k) {
+    time.push_back(0.1 * static_cast<double>(k));
+    const double f = static_cast<double>(k) / (M - 1);
+    Eigen::MatrixXd G(0, 4);
+    for (std::size_t s = 0; s < S; ++s) {
+      if (!visible(k, s)) continue;
+      const double a = (track[s][0] + f * (track[s][2] - track[s][0])) * deg;
+      const double e = (track[s][1] + f * (track[s][3] - track[s][1])) * deg;
+      az[k * S + s] = a;
+      el[k * S + s] = e;
+      G.conservativeResize(G.rows() + 1, 4);
+      G.row(G.rows() - 1) << -std::cos(e) * std::sin(a), -std::cos(e) * std::cos(a), -std::sin(e), 1.0;
+    }
+    count.push_back(G.rows());
+    if (G.rows() >= 4) {  // ENU + clock: GDOP, PDOP, HDOP, VDOP, TDOP
+      const Eigen::Matrix4d H = (G.transpose() * G).inverse();
+      const double dops[5] = {std::sqrt(H.trace()), std::sqrt(H(0, 0) + H(1, 1) + H(2, 2)),
+                              std::sqrt(H(0, 0) + H(1, 1)), std::sqrt(H(2, 2)), std::sqrt(H(3, 3))};
+      for (int j = 0; j < 5; ++j) dop[k * 5 + j] = dops[j];
+    }
+  }
+  EXPECT_EQ(count[17], 3);  // the epochs that must be shaded
+  h5::File f = h5::File::open_read_write(file);
+  h5::Group g = f.root().create_group("gnss");
+  g.write("time", time).set_attr("units", "s");
+  // The writer stores int32; this wrapper writes int64 (the script reads any integer type).
+  g.write_int64("satellites", count);
+  g.write("dop", dop.data(), {M, 5})
+      .set_attr("columns", std::vector<std::string>{"GDOP", "PDOP", "HDOP", "VDOP", "TDOP"});
+  g.write_int64("satellite_ids", ids);
+  g.write("azimuth", az.data(), {M, S}).set_attr("units", "rad");
+  g.write("elevation", el.data(), {M, S}).set_attr("units", "rad");
+}
+
+TEST(Plot, GnssGroupGivesDopAndSkyFigures) {
+  REQUIRE_PYTHON();
+  const fs::path dir = scratch_dir("gnss");
+  const std::set<std::string> base = {"position_ned.png", "velocity_ned.png",
+                                      "attitude_ned.png", "accel_bias.png",
+                                      "accel_cross_coupling.png", "nees.png", "nis.png"};
+  const std::set<std::string> gnss = {"gnss_dop.png", "gnss_sky.png"};
+  auto plot = [&](const fs::path& file, const std::string& name) {
+    EXPECT_EQ(run(python() + " " + script + " " + file.string() + " -o " +
+                  (dir / name).string() + " > " + (dir / (name + ".out")).string() + " 2> " +
+                  (dir / (name + ".err")).string()),
+              0)
+        << read_text(dir / (name + ".err"));
+    return pngs_in(dir / name);
+  };
+  // Without /gnss: today's figures, no GNSS ones.
+  const fs::path plain = dir / "plain.h5";
+  (void)test_support::write_small_run(plain);
+  const std::set<std::string> without = plot(plain, "plain");
+  EXPECT_EQ(without, base);
+  for (const std::string& name : gnss) EXPECT_EQ(without.count(name), 0u) << name;
+
+  // With /gnss: the same figures plus the DOP and sky figures, non-empty and listed.
+  const fs::path with = dir / "gnss.h5";
+  (void)test_support::write_small_run(with);
+  add_gnss_group(with);
+  std::set<std::string> expected = base;
+  expected.insert(gnss.begin(), gnss.end());
+  EXPECT_EQ(plot(with, "with"), expected);
+  const std::string listed = read_text(dir / "with.out");
+  for (const std::string& name : gnss) {
+    ASSERT_TRUE(fs::exists(dir / "with" / name)) << name;
+    EXPECT_GT(fs::file_size(dir / "with" / name), 0u) << name;
+    EXPECT_NE(listed.find(name), std::string::npos) << name;
+  }
 }
 
 // The script names the missing package and exits with status 3. A stub module that

@@ -214,6 +214,82 @@ TEST(GnssConfig, SwitchesAndRequiredKeys) {
             std::string::npos);
 }
 
+TEST(GnssConfig, SatelliteKeysInSi) {
+  // gnss.solution: least_squares and every satellite key, in SI; position
+  // and velocity noise are then not needed.
+  const sim::GnssSpec s = gnss_of(R"(
+gnss:
+  rate: 2 Hz
+  solution: least_squares
+  constellation: nominal
+  constellation_time_offset: 1 h
+  constellation_longitude_offset: 15 deg
+  elevation_mask: 15 deg
+  pdop_mask: 8
+  urban_canyon: {street_width: 18 m, building_height: 30 m}
+  signal_in_space: 0.5 m
+  ionosphere: 3 m
+  troposphere: 0.3 m
+  code_noise: 0.7 m
+  range_rate_noise: 3 cm/s
+  multipath: {sigma: 0.4 m, correlation_time: 20 s}
+  receiver_clock: {offset: {value: 100 m, sigma: 1 km}, drift: {sigma: 2 m/s}, phase_psd: 0.01 m^2/s, frequency_psd: 0.04 m^2/s^3}
+)");
+  EXPECT_TRUE(s.uses_satellites());
+  EXPECT_EQ(s.constellation.kind, sim::Constellation::Kind::nominal);
+  EXPECT_DOUBLE_EQ(s.constellation.time_offset, 3600.0);
+  EXPECT_DOUBLE_EQ(s.constellation.longitude_offset, 15 * u::deg);
+  EXPECT_DOUBLE_EQ(s.visibility.elevation_mask, 15 * u::deg);
+  EXPECT_DOUBLE_EQ(s.pdop_mask, 8.0);
+  EXPECT_TRUE(s.visibility.canyon);
+  EXPECT_DOUBLE_EQ(s.visibility.street_width, 18.0);
+  EXPECT_DOUBLE_EQ(s.visibility.building_height, 30.0);
+  EXPECT_DOUBLE_EQ(s.ranging.sis_sigma, 0.5);
+  EXPECT_DOUBLE_EQ(s.ranging.zenith_iono_sigma, 3.0);
+  EXPECT_DOUBLE_EQ(s.ranging.zenith_tropo_sigma, 0.3);
+  EXPECT_DOUBLE_EQ(s.ranging.code_noise_sigma, 0.7);
+  EXPECT_DOUBLE_EQ(s.ranging.range_rate_noise_sigma, 0.03);
+  EXPECT_DOUBLE_EQ(s.ranging.multipath.sigma, 0.4);
+  EXPECT_DOUBLE_EQ(s.ranging.multipath.correlation_time, 20.0);
+  EXPECT_DOUBLE_EQ(s.ranging.clock.offset, 100.0);
+  EXPECT_DOUBLE_EQ(s.ranging.clock.offset_sigma, 1000.0);
+  EXPECT_DOUBLE_EQ(s.ranging.clock.drift_sigma, 2.0);
+  EXPECT_DOUBLE_EQ(s.ranging.clock.phase_psd, 0.01);
+  EXPECT_DOUBLE_EQ(s.ranging.clock.frequency_psd, 0.04);
+  EXPECT_TRUE(s.position_noise.isZero(0.0));
+  // Defaults: Groves' demos (sim/gnss/ranging_errors.hpp), 10 deg mask, no canyon.
+  const sim::GnssSpec d = gnss_of("gnss: {rate: 1 Hz, solution: least_squares}\n");
+  EXPECT_DOUBLE_EQ(d.visibility.elevation_mask, 10 * u::deg);
+  EXPECT_FALSE(d.visibility.canyon);
+  EXPECT_DOUBLE_EQ(d.ranging.code_noise_sigma, 1.0);
+  EXPECT_DOUBLE_EQ(d.ranging.zenith_iono_sigma, 2.0);
+  EXPECT_EQ(d.constellation.kind, sim::Constellation::Kind::nominal);
+}
+
+TEST(GnssConfig, SatelliteKeysNeedLeastSquaresAndGoodValues) {
+  const std::string mask = error_of([] { gnss_of("gnss:\n  rate: 1 Hz\n  position_noise: 1 m\n  velocity_noise: 0.1 m/s\n  elevation_mask: 5 deg\n"); });
+  EXPECT_NE(mask.find("test.yaml:5"), std::string::npos) << mask;
+  EXPECT_NE(mask.find("gnss.elevation_mask"), std::string::npos) << mask;
+  EXPECT_NE(mask.find("least_squares"), std::string::npos) << mask;
+  const std::string bad_solution = error_of([] { gnss_of("gnss: {rate: 1 Hz, solution: tight}\n"); });
+  EXPECT_NE(bad_solution.find("gnss.solution"), std::string::npos) << bad_solution;
+  const std::string width = error_of([] {
+    gnss_of("gnss:\n  rate: 1 Hz\n  solution: least_squares\n  urban_canyon: {street_width: 0 m, building_height: 10 m}\n");
+  });
+  EXPECT_NE(width.find("gnss.urban_canyon.street_width"), std::string::npos) << width;
+  const std::string units = error_of([] { gnss_of("gnss: {rate: 1 Hz, solution: least_squares, code_noise: 1 m/s}\n"); });
+  EXPECT_NE(units.find("gnss.code_noise"), std::string::npos) << units;
+  const std::string almanac = error_of([] {
+    gnss_of("gnss:\n  rate: 1 Hz\n  solution: least_squares\n  constellation: {almanac: /nonexistent/yuma.alm}\n");
+  });
+  EXPECT_NE(almanac.find("gnss.constellation.almanac"), std::string::npos) << almanac;
+  EXPECT_NE(almanac.find("test.yaml:4"), std::string::npos) << almanac;
+  const std::string multipath = error_of([] {
+    gnss_of("gnss: {rate: 1 Hz, solution: least_squares, multipath: {sigma: 1 m}}\n");
+  });
+  EXPECT_NE(multipath.find("correlation_time"), std::string::npos) << multipath;
+}
+
 TEST(GnssConfig, ValidateAgainstTheScenario) {
   const char* text = R"(
 gnss:
