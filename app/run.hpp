@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "analysis/io/run_file.hpp"
 #include "app/scenario.hpp"
 #include "engine/ensemble.hpp"
 #include "engine/tasks.hpp"
@@ -30,5 +31,11 @@ void set_task_scheduler(const engine::TaskScheduler* scheduler);
 
 /// Runs the trials of the scenario on the shared truth.
 RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt);
+
+/// What a result file says of a run besides its statistics: version,
+/// resolved scenario, seed, completeness, outages and, when the receiver uses
+/// satellites, the sky of the truth (/gnss). One definition for `navmc run`
+/// and each sweep point.
+analysis::h5::RunMetadata run_metadata(const Scenario& s, const sim::Truth& truth, const RunResult& r);
 
 }  // namespace navmc::app

@@ -241,16 +241,7 @@ bool compute_point(h5::Group& g, const Scenario& s, const sim::Truth& truth, Swe
     const RunResult r = run_monte_carlo(s, truth, o);
     if (!r.ended_by.empty()) throw PointFailed(r.ended_by);  // e.g. a lost MPI rank: the point is not kept
     if (!r.complete) return false;
-    h5::RunMetadata meta;
-    meta.version = navmc::version;
-    meta.scenario_yaml = s.resolved_yaml;
-    meta.attributes["name"] = s.name;
-    meta.seed = s.seed;
-    meta.created = h5::iso8601_utc_now();
-    meta.trials_requested = r.trials_requested;
-    meta.complete = r.complete;
-    for (const auto& o2 : s.gnss.outages) meta.outages.push_back({o2.start, o2.start + o2.duration});
-    h5::write_run(g, *r.stats, r.summary, meta);
+    h5::write_run(g, *r.stats, r.summary, run_metadata(s, truth, r));
     seconds = r.seconds;
   }
   g.set_attr("sweep_point", L.index);

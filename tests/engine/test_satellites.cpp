@@ -126,19 +126,23 @@ TEST(Satellites, CanyonAcrossTheStreetLeavesNoFix) {
   EXPECT_EQ(st.trials(), 8);
   const Eigen::VectorXi n = st.nis_count();
   for (int j = 0; j < std::min<int>(static_cast<int>(n.size()), sky.epochs()); ++j)
-    if (sky.visible_count(j) < 4) EXPECT_EQ(n(j), 0) << "epoch " << j;
+    if (sky.visible_count(j) < 4) {
+      EXPECT_EQ(n(j), 0) << "epoch " << j;
+    }
 }
 
 TEST(Satellites, ResultFileCarriesTheSkyAndThreadsDoNotChangeABit) {
   // The /gnss group of the result file equals the sky computed here, and the
   // file's statistics are bitwise the same on 1 and 2 threads.
-  const fs::path dir = fs::temp_directory_path() / ("navmc_sat_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / fs::path(std::to_string(::getpid())).concat("_navmc_sat");
   fs::create_directories(dir);
   std::vector<std::vector<double>> stats;
   for (int threads : {1, 2}) {
     app::RunCommand c;
     c.scenario = data("matched_car.yaml");
-    c.output = (dir / ("t" + std::to_string(threads) + ".h5")).string();
+    std::string name = std::to_string(threads);
+    name += "threads.h5";
+    c.output = (dir / name).string();
     c.threads = threads;
     c.trials = 6;
     c.quiet = true;
