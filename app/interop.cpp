@@ -293,6 +293,8 @@ int cmd_export(const ExportCommand& c) {
     if (!fmt) throw ConfigError("--format must be kf-gins or csv (got '" + c.format + "')");
     f = *fmt;
     s = load_scenario(c.scenario, c.set);
+    if (s.gnss.enabled && s.gnss.uses_satellites())
+      throw ConfigError(c.scenario + ": gnss.solution: least_squares cannot be exported yet (only gnss.solution: fix)");
     if (c.trial < 0 || c.trial >= s.trials)
       throw ConfigError("--trial " + std::to_string(c.trial) + ": the scenario has trials 0.." + std::to_string(s.trials - 1));
     dir = c.output.empty() ? fs::path("results/" + s.name + "-trial" + std::to_string(c.trial) + "-" + c.format)

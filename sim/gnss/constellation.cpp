@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <istream>
@@ -281,6 +282,14 @@ Constellation parse_yuma_almanac(std::istream& in, const std::string& name, doub
 }
 
 Constellation read_yuma_almanac(const std::string& path, double time_offset) {
+  // A regular file of at most 1 MB (a 32-satellite YUMA almanac is ~15 kB):
+  // never a device or a pipe that would block or stream without end.
+  constexpr std::uintmax_t kMaxAlmanacBytes = 1u << 20;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(path + ": cannot open the almanac file (not a regular file)");
+  if (std::filesystem::file_size(path, ec) > kMaxAlmanacBytes)
+    throw std::invalid_argument(path + ": the almanac file is larger than 1 MB");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the almanac file");
   return parse_yuma_almanac(in, path, time_offset);
