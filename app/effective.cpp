@@ -116,6 +116,8 @@ std::string describe_effective(const Scenario& s) {
      << "  gravity_gradient: " << words::text_of(f.options.gravity_gradient) << "\n"
      << "  bias_model: " << words::text_of(f.options.bias_model)
      << (f.options.bias_model == nav::BiasModel::gauss_markov ? "  # + 6 Gauss-Markov bias states" : "") << "\n"
+     << "  integration: " << words::text_of(f.options.integration)
+     << (f.options.integration == nav::Integration::tightly_coupled ? "  # + 2 receiver clock states" : "") << "\n"
      << "  covariance_interval: " << f.options.covariance_interval << "\n"
      << "  use_velocity: " << yes(f.use_velocity) << "\n"
      << (f.gate_probability > 0.0 ? "  gate: {probability: " + q(f.gate_probability, 1.0, "") + "}\n"

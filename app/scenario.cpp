@@ -267,7 +267,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   // filter
   const Node f = root["filter"];
   f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "consider",
-                "covariance_interval", "use_velocity", "gate", "model"});
+                "covariance_interval", "use_velocity", "gate", "model", "integration"});
   FilterSpec& fs_ = s.filter;
   nav::FilterOptions& fo = fs_.options;
   if (auto a = f.get("architecture")) fo.architecture = choose(*a, words::kArchitecture);
@@ -289,6 +289,16 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
       for (std::size_t i = 0; i < c->size(); ++i) add(c->at(i));
     } else if (!c->is_null()) {
       add(*c);
+    }
+  }
+  if (auto i = f.get("integration")) {
+    fo.integration = choose(*i, words::kIntegration);
+    if (fo.integration == nav::Integration::tightly_coupled) {
+      if (!s.gnss.enabled || !s.gnss.uses_satellites())
+        i->fail("tightly_coupled needs GNSS satellites: gnss.solution: least_squares (its constellation, "
+                "visibility and ranging errors)");
+      if (fo.consider != nav::kNoTerms)
+        i->fail("tightly_coupled takes no filter.consider list (its clock states come after the estimated ones)");
     }
   }
   if (fo.discretization == nav::Discretization::van_loan && nav::state_layout(fo).size > 33)

@@ -85,6 +85,17 @@ FilterBeliefs make_beliefs(const Scenario& s) {
   b.config.lever_arm_b = f.model_gnss.lever_arm_b;
   b.fuse_velocity = fuses_velocity(s);
   b.measurement_dim = b.fuse_velocity ? 6 : 3;
+  if (f.options.integration == nav::Integration::tightly_coupled) {
+    // One scalar update per pseudorange and per range rate, each gated alone.
+    b.measurement_dim = 1;
+    const sim::ReceiverClockSpec& clk = f.model_gnss.ranging.clock;
+    b.config.clock_phase_psd = clk.phase_psd;
+    b.config.clock_frequency_psd = clk.frequency_psd;
+    b.config.clock_offset = clk.offset;  // the receiver clock's nominal value, its sigma in P0
+    b.config.clock_drift = clk.drift;
+    b.prior.clock_offset = std::max(clk.offset_sigma * clk.offset_sigma, prior_floor::clock_offset);
+    b.prior.clock_drift = std::max(clk.drift_sigma * clk.drift_sigma, prior_floor::clock_drift);
+  }
   // The gate's dof is that of the innovation it tests.
   b.config.gate_threshold = f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, b.measurement_dim) : 0.0;
 
@@ -137,6 +148,10 @@ Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, cons
   diag(L.ma, prior.accel_cross);
   diag(L.mg, prior.gyro_cross);
   diag(L.gg, prior.gyro_g_sensitivity);
+  if (L.clk >= 0) {
+    P(L.clk, L.clk) = prior.clock_offset;
+    P(L.clk + 1, L.clk + 1) = prior.clock_drift;
+  }
   return P;
 }
 

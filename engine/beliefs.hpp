@@ -23,6 +23,8 @@ constexpr double accel = 1e-16;     // [m^2/s^4]   (1e-8 m/s^2 ~ 1 ng)
 constexpr double gyro = 1e-22;      // [rad^2/s^2] (1e-11 rad/s)
 constexpr double scale = 1e-16;     // [-]         (1e-8)
 constexpr double g_sensitivity = 1e-22;  // [(rad/s)^2/(m/s^2)^2] (1e-11 rad/s per m/s^2)
+constexpr double clock_offset = 1e-6;    // [m^2]     (1 mm)
+constexpr double clock_drift = 1e-8;     // [m^2/s^2] (0.1 mm/s)
 }  // namespace prior_floor
 
 /// Diagonal of P0 by state block. Navigation errors in local NED at the
@@ -42,6 +44,8 @@ struct PriorVariances {
   Eigen::Matrix<double, 6, 1> accel_cross = Eigen::Matrix<double, 6, 1>::Zero();  // offdiag order of nav::ix [-]
   Eigen::Matrix<double, 6, 1> gyro_cross = Eigen::Matrix<double, 6, 1>::Zero();   // [-]
   Eigen::Matrix<double, 9, 1> gyro_g_sensitivity = Eigen::Matrix<double, 9, 1>::Zero();  // G_g row-major [(rad/s)^2/(m/s^2)^2]
+  double clock_offset = 0.0;  // receiver clock offset (tight coupling) [m^2]
+  double clock_drift = 0.0;   // receiver clock drift [m^2/s^2]
 };
 
 struct FilterBeliefs {
@@ -50,7 +54,7 @@ struct FilterBeliefs {
   Eigen::Vector3d gnss_position_var_ned = Eigen::Vector3d::Zero();  // R of a position fix, NED [m^2]
   Eigen::Vector3d gnss_velocity_var_ned = Eigen::Vector3d::Zero();  // R of a velocity fix, NED [m^2/s^2]
   bool fuse_velocity = false;  // the filter fuses velocity and the receiver reports it
-  int measurement_dim = 3;     // 3 (position) or 6 (position and velocity)
+  int measurement_dim = 3;     // 3 (position), 6 (position and velocity), 1 (tight coupling: one range or rate)
 };
 
 /// True when the filter fuses GNSS velocity: it asks for it (filter.use_velocity)

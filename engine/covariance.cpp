@@ -626,7 +626,7 @@ CovarianceResult covariance_analysis(const Scenario& s, const sim::Truth& truth,
 #define NAVMC_COVARIANCE_CASE(N) \
   case N:                        \
     return analyse<N>(s, truth, o, stop);
-    NAVMC_FOR_EACH_STATE_SIZE(NAVMC_COVARIANCE_CASE)
+    NAVMC_FOR_EACH_LOOSE_STATE_SIZE(NAVMC_COVARIANCE_CASE)
 #undef NAVMC_COVARIANCE_CASE
     default:
       throw std::logic_error("covariance_analysis: no filter of " +

@@ -176,7 +176,7 @@ ReplayResult replay(const Scenario& s, const RecordedData& d, const std::atomic<
 #define NAVMC_REPLAY_CASE(N) \
   case N:                    \
     return replay_n<N>(s, d, stop);
-    NAVMC_FOR_EACH_STATE_SIZE(NAVMC_REPLAY_CASE)
+    NAVMC_FOR_EACH_LOOSE_STATE_SIZE(NAVMC_REPLAY_CASE)
 #undef NAVMC_REPLAY_CASE
     default:
       throw std::logic_error("replay: no filter of " + std::to_string(nav::state_layout(s.filter.options).size) +

@@ -48,9 +48,11 @@ analysis::EnsembleLayout make_layout(const Scenario& s) {
   L.nees = {{std::string(kNeesBlockNames[0]), 3},
             {std::string(kNeesBlockNames[1]), 3},
             {std::string(kNeesBlockNames[2]), 3},
-            {std::string(kNeesBlockNames[3]), n}};
+            {std::string(kNeesBlockNames[3]), states.clk >= 0 ? n - 2 : n}};  // full: without the clock (trial_impl.hpp)
   if (s.gnss.enabled) {
-    L.nis_dof = fuses_velocity(s) ? 6 : 3;
+    // Tight coupling: each epoch's NIS as the chi-square(2) value of equal
+    // probability (trial_impl.hpp, Trial::gnss_update).
+    L.nis_dof = states.clk >= 0 ? kTightNisDof : (fuses_velocity(s) ? 6 : 3);
     L.nis_capacity = static_cast<int>(steps / s.steps_per_gnss()) + 1;
   }
   L.validate();

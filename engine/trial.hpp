@@ -38,6 +38,11 @@ struct TrialContext {
 nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& truth0, const Eigen::Matrix3d& C_e_n0,
                                sim::Rng& rng);
 
+/// The dof of the NIS a tightly coupled trial records per GNSS epoch (the
+/// epoch's chi-square(2 x satellites) NIS mapped to the chi-square(2) value of
+/// the same tail probability).
+inline constexpr int kTightNisDof = 2;
+
 /// diverged_epoch of a trial that saw the stop flag: the record is incomplete
 /// and the ensemble discards it.
 inline constexpr int kTrialAborted = -2;

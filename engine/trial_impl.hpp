@@ -6,6 +6,7 @@
 
 #include "engine/trial.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -16,6 +17,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "analysis/metrics/chi_square.hpp"
 #include "engine/error_groups.hpp"
 #include "engine/gnss_update.hpp"
 #include "nav/core/earth.hpp"
@@ -206,6 +208,28 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
 template <int N>
 std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
   const Vector3d& w_ib_b = truth_.w_ib_b[static_cast<std::size_t>(k)];
+  if (filter_.layout().clk >= 0) {
+    // Tight coupling: the pseudorange, then the range rate, of every visible
+    // satellite, one scalar update each (own gate), with the variances the
+    // filter believes (filter.model.gnss). The epoch's NIS is the sum of the
+    // sequential scalar NIS (independent innovations: chi-square with m dof,
+    // m = 2 x satellites), recorded as the chi-square(2) value of the same
+    // tail probability, -2 ln Q_m(NIS), so that every epoch has kTightNisDof.
+    sky_.visible(j, visible_, elevations_);
+    if (visible_.count == 0) return std::nullopt;
+    const nav::RangingMeasurements& z = sat_rx_.measure_ranges(t, truth_.state(k), w_ib_b, visible_, elevations_);
+    const sim::RangingErrorSpec& believed = s_.filter.model_gnss.ranging;
+    const double var_rate = sim::pseudo_range_rate_variance(believed);
+    double nis = 0.0;
+    for (int i = 0; i < visible_.count; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      nis += filter_.update_pseudorange(visible_.sat[u], z.pseudorange[u],
+                                        sim::pseudorange_variance(believed, elevations_[u])).nis;
+      nis += filter_.update_range_rate(visible_.sat[u], z.pseudo_range_rate[u], var_rate).nis;
+    }
+    const double q = analysis::chi2_sf(nis, 2.0 * visible_.count);
+    return -2.0 * std::log(std::max(q, 1e-300));  // chi-square(2): Q_2(x) = exp(-x / 2)
+  }
   if (s_.gnss.uses_satellites()) {
     sky_.visible(j, visible_, elevations_);
     sim::GnssFix fix;
@@ -306,8 +330,18 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   rec_.nees[static_cast<int>(NeesBlock::velocity)](epoch) = nees3(nav::ix::vel);
   rec_.nees[static_cast<int>(NeesBlock::attitude)](epoch) = nees3(nav::ix::att);
   // eps^T P^-1 eps = |L^-1 eps|^2
-  rec_.nees[static_cast<int>(NeesBlock::full)](epoch) =
-      have_L ? L_P.template triangularView<Eigen::Lower>().solve(eps).squaredNorm() : eps.dot(P.llt().solve(eps));
+  if (L.clk >= 0) {
+    // Tight coupling: the full NEES leaves out the receiver clock (the last
+    // two states: no consider states), whose true value between GNSS epochs
+    // the trial does not have: the NEES of the marginal of the other states.
+    constexpr int M = N >= 2 ? N - 2 : 1;
+    const Eigen::Matrix<double, M, 1> e_m = eps.template head<M>();
+    const Eigen::Matrix<double, M, M> P_m = P.template topLeftCorner<M, M>();
+    rec_.nees[static_cast<int>(NeesBlock::full)](epoch) = e_m.dot(P_m.llt().solve(e_m));
+  } else {
+    rec_.nees[static_cast<int>(NeesBlock::full)](epoch) =
+        have_L ? L_P.template triangularView<Eigen::Lower>().solve(eps).squaredNorm() : eps.dot(P.llt().solve(eps));
+  }
   return epoch_finite(rec_, epoch);
 }
 

@@ -43,5 +43,5 @@ install(TARGETS navmc_nav navmc_nav_models EXPORT navmcTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES core/constants.hpp core/cpu.hpp core/earth.hpp core/rotation.hpp DESTINATION include/navmc/nav/core)
 install(FILES ins/mechanization.hpp ins/error_state.hpp ins/error_model.hpp DESTINATION include/navmc/nav/ins)
-install(FILES gnss/loosely_coupled.hpp gnss/satellite.hpp gnss/geometry.hpp gnss/ranging.hpp gnss/least_squares.hpp DESTINATION include/navmc/nav/gnss)
+install(FILES gnss/loosely_coupled.hpp gnss/tightly_coupled.hpp gnss/satellite.hpp gnss/geometry.hpp gnss/ranging.hpp gnss/least_squares.hpp DESTINATION include/navmc/nav/gnss)
 install(FILES filter/ins_gnss_filter.hpp filter/kalman.hpp DESTINATION include/navmc/nav/filter)

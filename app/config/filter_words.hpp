@@ -34,6 +34,8 @@ inline constexpr Word<nav::GravityGradient> kGravityGradient[] = {{nav::GravityG
                                                                   {nav::GravityGradient::radial, "radial"}};
 inline constexpr Word<nav::BiasModel> kBiasModel[] = {{nav::BiasModel::random_walk, "random_walk"},
                                                       {nav::BiasModel::gauss_markov, "gauss_markov"}};
+inline constexpr Word<nav::Integration> kIntegration[] = {{nav::Integration::loosely_coupled, "loosely_coupled"},
+                                                          {nav::Integration::tightly_coupled, "tightly_coupled"}};
 
 /// The word of a value (every value of the enums above has one).
 template <class E, std::size_t K>
@@ -47,6 +49,7 @@ inline std::string_view text_of(nav::StateSet v) { return text_of(v, kStates); }
 inline std::string_view text_of(nav::Discretization v) { return text_of(v, kDiscretization); }
 inline std::string_view text_of(nav::GravityGradient v) { return text_of(v, kGravityGradient); }
 inline std::string_view text_of(nav::BiasModel v) { return text_of(v, kBiasModel); }
+inline std::string_view text_of(nav::Integration v) { return text_of(v, kIntegration); }
 /// A consider list as YAML: "[scale_factors, cross_couplings]", "[]" when empty.
 inline std::string consider_text(unsigned terms) {
   std::string out = "[";

@@ -38,11 +38,18 @@
 #include <Eigen/Core>
 
 #include "nav/filter/kalman.hpp"
+#include "nav/gnss/satellite.hpp"
 #include "nav/ins/error_model.hpp"
 #include "nav/ins/error_state.hpp"
 #include "nav/ins/mechanization.hpp"
 
 namespace navmc::nav {
+
+/// How GNSS enters the filter (filter.integration).
+enum class Integration {
+  loosely_coupled,  // position/velocity fixes (update_position, update_position_velocity)
+  tightly_coupled,  // pseudorange and range rate per satellite, + 2 clock states (Groves 14.3.3)
+};
 
 enum class Architecture {
   closed_loop,  // feedback to the INS and reset (seed 22-26)
@@ -61,11 +68,13 @@ struct FilterOptions {
   Discretization discretization = Discretization::first_order;  // Phi and Q of each covariance block
   GravityGradient gravity_gradient = GravityGradient::full;     // F23 model
   int covariance_interval = 1;  // propagate P every k IMU steps, F averaged over the block [-] (>= 1)
+  Integration integration = Integration::loosely_coupled;       // tightly_coupled: + 2 clock states
 };
 
 /// The error-state layout of these options; its size must be the N of InsGnssFilter<N>.
 inline StateLayout state_layout(const FilterOptions& o) {
-  return state_layout(o.states, o.bias_model == BiasModel::gauss_markov, o.consider);
+  return state_layout(o.states, o.bias_model == BiasModel::gauss_markov, o.consider,
+                      o.integration == Integration::tightly_coupled);
 }
 
 /// The filter's configuration: its numerical choices and its beliefs. SI.
@@ -73,6 +82,11 @@ struct FilterConfig : FilterOptions {
   ImuNoiseModel imu;            // noise and sensor-error dynamics the filter believes
   Vector3d lever_arm_b = Vector3d::Zero();  // l_ba_b, IMU to GNSS antenna in body axes [m]
   double gate_threshold = 0.0;  // NIS threshold, 0 = off; the caller computes it from a chi-square quantile [-]
+  // Tight coupling: the receiver clock model (Groves 14.2.7) and its initial estimate.
+  double clock_phase_psd = 0.0;      // S_cphi, white noise on the offset [m^2/s]
+  double clock_frequency_psd = 0.0;  // S_cf, white noise on the drift [m^2/s^3]
+  double clock_offset = 0.0;         // initial estimate of the offset [m]
+  double clock_drift = 0.0;          // initial estimate of the drift [m/s]
 };
 
 /// Result of a GNSS update; the first `dim` entries of innovation and the
@@ -115,6 +129,17 @@ class InsGnssFilter {
   UpdateResult update_position_velocity(const Vector3d& r_ea_e, const Vector3d& v_ea_e,
                                         const Eigen::Matrix<double, 6, 6>& R_e);
 
+  /// Tight coupling (layout().clk >= 0): the pseudorange rho [m] of one
+  /// satellite, of variance var [m^2], and its pseudo-range rate [m/s] of
+  /// variance [m^2/s^2] (nav/gnss/tightly_coupled.hpp); each a scalar update
+  /// with its own gate (dim 1).
+  UpdateResult update_pseudorange(const SatelliteState& sat, double rho, double var);
+  UpdateResult update_range_rate(const SatelliteState& sat, double rate, double var);
+  /// The receiver clock estimate (tight coupling): offset [m] and drift [m/s]
+  /// of the applied estimate, minus the estimated error in open loop.
+  double clock_offset() const { return layout_.clk >= 0 ? clock_offset_ - x_(layout_.clk) : 0.0; }
+  double clock_drift() const { return layout_.clk >= 0 ? clock_drift_ - x_(layout_.clk + 1) : 0.0; }
+
   /// The mechanized INS state (corrected after each update in closed loop).
   const NavState& ins() const { return ins_; }
   /// Best estimate: the INS in closed loop; the INS minus the estimated error in open loop.
@@ -145,6 +170,7 @@ class InsGnssFilter {
   UpdateResult apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
                             const Eigen::Matrix<double, M, M>& R);
   void refresh_sensor_correction();
+  void propagate_clock(double T, StateVector* x);
 
   FilterConfig config_;
   StateLayout layout_;
@@ -161,6 +187,8 @@ class InsGnssFilter {
   Eigen::Matrix<double, 6, N> H_ = Eigen::Matrix<double, 6, N>::Zero();  // last H (first last_dim_ rows)
   int last_dim_ = 0;
   int rejected_updates_ = 0;
+  double clock_offset_ = 0.0;  // applied receiver clock estimate: offset [m]
+  double clock_drift_ = 0.0;   // and drift [m/s] (tight coupling)
   int steps_since_orthonormal_ = 0;  // mechanization steps since the last DCM orthonormalization
 };
 

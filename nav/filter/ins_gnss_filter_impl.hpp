@@ -7,10 +7,12 @@
 #include "nav/filter/ins_gnss_filter.hpp"
 
 #include <Eigen/Cholesky>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "nav/gnss/loosely_coupled.hpp"
+#include "nav/gnss/tightly_coupled.hpp"
 
 namespace navmc::nav {
 
@@ -31,7 +33,8 @@ bool symmetric(const Mat& P, double rel_tol) {
 template <int N>
 InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
                                 const ImuErrorEstimate& initial_sensor_estimate)
-    : config_(config), layout_(state_layout(config)), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate) {
+    : config_(config), layout_(state_layout(config)), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate),
+      clock_offset_(config.clock_offset), clock_drift_(config.clock_drift) {
   if (layout_.size != N)
     throw std::invalid_argument("FilterConfig: its states, bias model and consider list make " +
                                 std::to_string(layout_.size) + " states but the filter has " + std::to_string(N));
@@ -41,6 +44,11 @@ InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& init
     throw std::invalid_argument("FilterConfig: van_loan discretization is available up to 33 states (the filter has " +
                                 std::to_string(N) + ")");
   if (config.covariance_interval < 1) throw std::invalid_argument("FilterConfig.covariance_interval must be >= 1");
+  if (layout_.clk >= 0 && layout_.considered() > 0)
+    throw std::invalid_argument("FilterConfig: tight coupling takes no consider states");
+  if (!(config.clock_phase_psd >= 0.0) || !(config.clock_frequency_psd >= 0.0) || !std::isfinite(config.clock_offset) ||
+      !std::isfinite(config.clock_drift))
+    throw std::invalid_argument("FilterConfig: the clock PSDs must be >= 0 and the clock estimate finite");
   if (!(config.gate_threshold >= 0.0)) throw std::invalid_argument("FilterConfig.gate_threshold must be >= 0");
   if (!config.lever_arm_b.allFinite()) throw std::invalid_argument("FilterConfig.lever_arm_b must be finite");
   validate(config.imu);
@@ -97,6 +105,7 @@ void InsGnssFilter<N>::flush_covariance() {
       structured_congruence<N>(P_, Phi);                // seed (18)
       P_ += d.Q;
       P_ = P_.template selfadjointView<Eigen::Upper>();
+      propagate_clock(T, x);
       applied_ = propagate_applied_estimate(applied_, config_.imu, T);
       block_.reset();
       return;
@@ -105,8 +114,33 @@ void InsGnssFilter<N>::flush_covariance() {
   // seed (17), (18) with (27)-(29), in block form (error_model.hpp)
   const NoiseDensityBlocks<N> Qc = noise_density_blocks<N>(ins_.C_b_e, A_a_, A_g_, config_.imu, layout_);
   structured_predict<N>(P_, x, F, Qc, T, config_.discretization);
+  propagate_clock(T, x);
   applied_ = propagate_applied_estimate(applied_, config_.imu, T);
   block_.reset();
+}
+
+// The receiver clock over T (tight coupling). Its two states are decoupled
+// from the INS errors: the structured propagation above treats them as
+// constants with no noise (fs = 0, zero PSD, error_model.hpp), so here
+// Phi_clk = [1 T; 0 1] is applied as the shear E = I + T e_c e_d^T
+// (Phi = E Phi_structured), P <- E P E^T, then the exact discrete noise of
+// the two-state clock (Groves (14.?)-style, white phase noise S_cphi on the
+// offset, frequency random walk S_cf on the drift):
+//   Q = [S_cphi T + S_cf T^3 / 3, S_cf T^2 / 2; S_cf T^2 / 2, S_cf T].
+// The applied estimate follows the deterministic model, c^ += d^ T.
+template <int N>
+void InsGnssFilter<N>::propagate_clock(double T, StateVector* x) {
+  if (layout_.clk < 0) return;
+  const int c = layout_.clk, d = c + 1;
+  P_.row(c) += T * P_.row(d);
+  P_.col(c) += T * P_.col(d);
+  const double Sp = config_.clock_phase_psd, Sf = config_.clock_frequency_psd;
+  P_(c, c) += Sp * T + Sf * T * T * T / 3.0;
+  P_(c, d) += 0.5 * Sf * T * T;
+  P_(d, c) = P_(c, d);
+  P_(d, d) += Sf * T;
+  if (x) (*x)(c) += T * (*x)(d);
+  clock_offset_ += clock_drift_ * T;
 }
 
 template <int N>
@@ -132,6 +166,10 @@ UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z
     ins_ = remove_nav_error(ins_, x_.template head<9>());
     applied_ = add_sensor_states<N>(applied_, x_, layout_);
     refresh_sensor_correction();
+    if (layout_.clk >= 0) {  // errors "estimated minus true": c = c^ - dc
+      clock_offset_ -= x_(layout_.clk);
+      clock_drift_ -= x_(layout_.clk + 1);
+    }
     x_.setZero();
   }
   return out;
@@ -151,6 +189,24 @@ UpdateResult InsGnssFilter<N>::update_position_velocity(const Vector3d& r_ea_e, 
   const LinearMeasurement<6, N> m =
       position_velocity_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b, r_ea_e, v_ea_e, R_e, layout_);
   return apply_update<6>(m.z, m.H, m.R);
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_pseudorange(const SatelliteState& sat, double rho, double var) {
+  if (layout_.clk < 0) throw std::logic_error("InsGnssFilter::update_pseudorange: loosely coupled filter (no clock states)");
+  flush_covariance();
+  const LinearMeasurement<1, N> m = pseudorange_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b,
+                                                                clock_offset_, clock_drift_, sat, rho, var, layout_);
+  return apply_update<1>(m.z, m.H, m.R);
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_range_rate(const SatelliteState& sat, double rate, double var) {
+  if (layout_.clk < 0) throw std::logic_error("InsGnssFilter::update_range_rate: loosely coupled filter (no clock states)");
+  flush_covariance();
+  const LinearMeasurement<1, N> m = range_rate_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b,
+                                                               clock_offset_, clock_drift_, sat, rate, var, layout_);
+  return apply_update<1>(m.z, m.H, m.R);
 }
 
 template <int N>

@@ -23,7 +23,11 @@
 //   Gauss-Markov bias states (filter.bias_model: gauss_markov) come after the
 //   estimated blocks: the bias is then b = b_c + b_gm, b_c a random constant
 //   (+ the bias random walk) and b_gm a first-order Gauss-Markov process, one
-//   state each per axis. Considered (Schmidt) blocks come last (StateLayout).
+//   state each per axis. The receiver clock states of tight coupling follow
+//   (StateLayout::clk: offset [m], drift [m/s], Groves 14.2.7), then the
+//   considered (Schmidt) blocks (StateLayout).
+//   Clock errors are "estimated minus true" like the navigation errors:
+//   dc = c^ - c, dd = d^ - d (offset c and drift d as range and range rate).
 //
 // * Navigation errors are "estimated minus true" (lecture slide "Pos, Vel,
 //   Force and Angular Rate Errors"):
@@ -109,14 +113,17 @@ struct StateLayout {
   int ma = -1, mg = -1;    // cross-couplings (6 each, offdiag order)
   int gg = -1;             // gyro g-sensitivity G_g (9, row-major)
   int gma = -1, gmg = -1;  // first-order Gauss-Markov biases beside the bias states (3 each)
+  int clk = -1;            // receiver clock offset [m] at clk, drift [m/s] at clk + 1 (tight coupling)
   constexpr int considered() const { return size - estimated; }
   constexpr bool operator==(const StateLayout&) const = default;
 };
 
 /// The layout of a filter that estimates `states` (+ 6 Gauss-Markov bias
-/// states when gauss_markov) and considers the terms `consider` (terms the
-/// state set estimates are estimated, not considered).
-constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, unsigned consider = kNoTerms) {
+/// states when gauss_markov, + 2 receiver clock states when clock) and
+/// considers the terms `consider` (terms the state set estimates are
+/// estimated, not considered).
+constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, unsigned consider = kNoTerms,
+                                   bool clock = false) {
   StateLayout L;
   const unsigned est = estimated_terms(states);
   consider &= ~est;
@@ -142,6 +149,7 @@ constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, u
     L.gma = take(3);
     L.gmg = take(3);
   }
+  if (clock) L.clk = take(2);
   L.estimated = n;
   place(consider);
   L.size = n;
@@ -159,12 +167,18 @@ constexpr StateLayout standard_layout(int N) {
                                          : (N == 33 ? StateSet::cross_couplings : StateSet::g_sensitivity)));
 }
 
-/// The state sizes a filter can be built with (every state set, with or
-/// without Gauss-Markov states, with any consider list); instantiated in
-/// nav/filter/ins_gnss_filter.cpp and dispatched at run time by the engine.
-inline constexpr int kStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48};
-/// X(N) for each of kStateSizes (explicit instantiations and run-time dispatch).
-#define NAVMC_FOR_EACH_STATE_SIZE(X) X(15) X(21) X(24) X(27) X(30) X(33) X(36) X(39) X(42) X(48)
+/// The state sizes a filter can be built with: every state set, with or
+/// without Gauss-Markov states, with any consider list (loose coupling), and
+/// every state set with or without Gauss-Markov states plus the 2 clock
+/// states (tight coupling, no consider list); instantiated per size
+/// (cmake/StateSizes.cmake) and dispatched at run time by the engine.
+inline constexpr int kLooseStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48};
+inline constexpr int kTightStateSizes[] = {17, 23, 29, 35, 41, 44, 50};
+inline constexpr int kStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48, 17, 23, 29, 35, 41, 44, 50};
+/// X(N) for each of kLooseStateSizes (what loose coupling and the covariance
+/// analysis can have) and for each of kStateSizes (the filter and the trial).
+#define NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(15) X(21) X(24) X(27) X(30) X(33) X(36) X(39) X(42) X(48)
+#define NAVMC_FOR_EACH_STATE_SIZE(X) NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(17) X(23) X(29) X(35) X(41) X(44) X(50)
 
 /// Row and column of the k-th cross-coupling element of M (row-major off-diagonal).
 inline constexpr int offdiag_row[6] = {0, 0, 1, 1, 2, 2};

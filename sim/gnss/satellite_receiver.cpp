@@ -9,6 +9,14 @@ SatelliteFixReceiver::SatelliteFixReceiver(const GnssSpec& truth, const RangingE
   check_ranging_error_spec(believed);
 }
 
+const nav::RangingMeasurements& SatelliteFixReceiver::measure_ranges(
+    double t, const nav::NavState& truth, const Vector3d& w_ib_b, const nav::SatelliteSet& sats,
+    const std::array<double, nav::kMaxSatellites>& elevations) {
+  ranging_.measure(t, antenna_position(truth, lever_arm_b_), antenna_velocity(truth, w_ib_b, lever_arm_b_), sats,
+                   elevations, meas_);
+  return meas_;
+}
+
 bool SatelliteFixReceiver::measure(double t, const nav::NavState& truth, const Vector3d& w_ib_b,
                                    const nav::SatelliteSet& sats,
                                    const std::array<double, nav::kMaxSatellites>& elevations, GnssFix& out) {

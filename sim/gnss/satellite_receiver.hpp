@@ -42,6 +42,12 @@ class SatelliteFixReceiver {
   bool measure(double t, const nav::NavState& truth, const Vector3d& w_ib_b, const nav::SatelliteSet& sats,
                const std::array<double, nav::kMaxSatellites>& elevations, GnssFix& out);
 
+  /// The raw pseudoranges and pseudo-range rates of `sats` at time t (what a
+  /// tightly coupled filter takes), without a fix.
+  const nav::RangingMeasurements& measure_ranges(double t, const nav::NavState& truth, const Vector3d& w_ib_b,
+                                                 const nav::SatelliteSet& sats,
+                                                 const std::array<double, nav::kMaxSatellites>& elevations);
+
   const nav::LeastSquaresFix& last_solution() const { return last_; }
   const RangingReceiver& ranging() const { return ranging_; }
 

@@ -18,6 +18,7 @@
 #include "nav/core/rotation.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 #include "nav/gnss/loosely_coupled.hpp"
+#include "nav/gnss/tightly_coupled.hpp"
 #include "nav/ins/error_model.hpp"
 #include "nav/ins/error_state.hpp"
 #include "nav/ins/mechanization.hpp"
@@ -267,6 +268,95 @@ TEST(LooselyCoupled, JacobiansMatchCentralDifferences21) { check_measurement_jac
 TEST(LooselyCoupled, JacobiansMatchCentralDifferences33) { check_measurement_jacobians<33>(); }
 TEST(LooselyCoupled, JacobiansMatchCentralDifferencesGSensitivityGaussMarkov48) {
   check_measurement_jacobians<48>(state_layout(StateSet::g_sensitivity, true));
+}
+
+// Tightly coupled rows (nav/gnss/tightly_coupled.hpp) against central
+// differences of the measured-minus-predicted pseudorange and range rate,
+// the truth built from the error state as above, its clock c = c^ - dc.
+template <int N>
+void check_tight_jacobians(const StateLayout& L) {
+  ASSERT_GE(L.clk, 0);
+  const Vector3d l_ba_b(1.2, -0.4, -0.9);
+  const Vector3d f_hat(0.4, -0.3, -9.7);
+  const double c_hat = 1.2e4, d_hat = 95.0;
+  for (const HCase& c : h_cases()) {
+    const Matrix3d A_g = sensor_correction_matrix(c.applied.M_g);
+    const Vector3d w_hat = A_g * (c.w_meas - c.applied.gyro_bias() - c.applied.G_g * f_hat);
+    // Two satellites: one high, one low, of the nominal radius.
+    for (const Vector3d& dir_e : {Vector3d(0.3, 0.5, 0.8), Vector3d(-0.9, 0.2, 0.1)}) {
+      SatelliteState sat;
+      sat.r_es_e = c.est.r_eb_e + 2.0e7 * dir_e.normalized();
+      sat.v_es_e = Vector3d(1200.0, -2500.0, 1800.0);
+      auto truth_meas = [&](const Vec<N>& dx, double* rate) {
+        const ImuErrorEstimate ts = add_sensor_states<N>(c.applied, dx, L);
+        const Vector3d w = sensor_correction_matrix(ts.M_g) * (c.w_meas - ts.gyro_bias() - ts.G_g * f_hat);
+        const NavState t = remove_nav_error(c.est, dx.template head<9>());
+        const RangingPrediction p = predict_ranging(sat, antenna_position(t, l_ba_b), antenna_velocity(t, w, l_ba_b),
+                                                    c_hat - dx(L.clk), d_hat - dx(L.clk + 1));
+        *rate = p.pseudo_range_rate;
+        return p.pseudorange;
+      };
+      auto z_rho = [&](const Vec<N>& dx) -> Eigen::Matrix<double, 1, 1> {
+        double rate = 0.0;
+        const double rho = truth_meas(dx, &rate);
+        return pseudorange_measurement<N>(c.est, w_hat, f_hat, A_g, l_ba_b, c_hat, d_hat, sat, rho, 1.0, L).z;
+      };
+      auto z_rate = [&](const Vec<N>& dx) -> Eigen::Matrix<double, 1, 1> {
+        double rate = 0.0;
+        (void)truth_meas(dx, &rate);
+        return range_rate_measurement<N>(c.est, w_hat, f_hat, A_g, l_ba_b, c_hat, d_hat, sat, rate, 1.0, L).z;
+      };
+      const Vec<N> zero = Vec<N>::Zero();
+      EXPECT_LT(std::abs(z_rho(zero)(0)), 1e-7);
+      EXPECT_LT(std::abs(z_rate(zero)(0)), 1e-9);
+      const auto mr = pseudorange_measurement<N>(c.est, w_hat, f_hat, A_g, l_ba_b, c_hat, d_hat, sat, 0.0, 2.0, L);
+      const auto mv = range_rate_measurement<N>(c.est, w_hat, f_hat, A_g, l_ba_b, c_hat, d_hat, sat, 0.0, 3.0, L);
+      EXPECT_EQ(mr.R(0, 0), 2.0);
+      EXPECT_EQ(mv.R(0, 0), 3.0);
+      // The clock enters linearly: steps of 1 m and 0.1 m/s keep the rounding
+      // of a 2e7 m pseudorange (eps rho = 4e-9 m) below 1e-8 of the response.
+      Vec<N> h = measurement_steps<N>(L);
+      h(L.clk) = 1.0;
+      h(L.clk + 1) = 0.1;
+      const Eigen::Matrix<double, 1, N> Hr = test::numerical_jacobian<1, N>(z_rho, zero, h);
+      const Eigen::Matrix<double, 1, N> Hv = test::numerical_jacobian<1, N>(z_rate, zero, h);
+      // Block by block, relative to the largest entry of the same block of
+      // states (a small block judged on its own scale), with an absolute
+      // floor of 1e-8 for the rounding of the difference quotient: the range
+      // rate rounds to ~eps x 4 km/s = 1e-12 m/s, over 2 h = 2e-4 (the
+      // scale-factor steps) that is 5e-9.
+      const std::vector<int> cb = test::block_starts(L);
+      for (int which = 0; which < 2; ++which) {
+        const Eigen::Matrix<double, 1, N>& Ha = which == 0 ? mr.H : mv.H;
+        const Eigen::Matrix<double, 1, N>& Hn = which == 0 ? Hr : Hv;
+        for (std::size_t bj = 0; bj + 1 < cb.size(); ++bj) {
+          const int c0 = cb[bj], nc = cb[bj + 1] - cb[bj];
+          const double scale = Ha.segment(c0, nc).cwiseAbs().maxCoeff();
+          const double err = (Ha.segment(c0, nc) - Hn.segment(c0, nc)).cwiseAbs().maxCoeff();
+          if (scale > 0.0) {
+            EXPECT_LT(err, 1e-5 * scale + 1e-8) << c.name << (which == 0 ? " pseudorange" : " range rate") << " block "
+                                         << c0 << "\n" << Ha.segment(c0, nc) << "\nnumerical\n" << Hn.segment(c0, nc);
+          } else {
+            EXPECT_LT(err, 1e-9) << c.name << (which == 0 ? " pseudorange" : " range rate") << " zero block " << c0;
+          }
+        }
+      }
+      EXPECT_EQ(mr.H(0, L.clk), -1.0);
+      EXPECT_EQ(mr.H(0, L.clk + 1), 0.0);
+      EXPECT_EQ(mv.H(0, L.clk + 1), -1.0);
+      EXPECT_EQ(mv.H(0, L.clk), 0.0);
+    }
+  }
+}
+
+TEST(TightlyCoupled, JacobiansMatchCentralDifferences17) {
+  check_tight_jacobians<17>(state_layout(StateSet::biases, false, kNoTerms, true));
+}
+TEST(TightlyCoupled, JacobiansMatchCentralDifferencesScaleFactorsGaussMarkov29) {
+  check_tight_jacobians<29>(state_layout(StateSet::scale_factors, true, kNoTerms, true));
+}
+TEST(TightlyCoupled, JacobiansMatchCentralDifferencesGSensitivity44) {
+  check_tight_jacobians<44>(state_layout(StateSet::g_sensitivity, false, kNoTerms, true));
 }
 
 // ---------------------------------------------------------------------------

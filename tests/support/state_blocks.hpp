@@ -11,7 +11,7 @@ namespace navmc::test {
 
 inline std::vector<int> block_starts(const nav::StateLayout& L) {
   std::vector<int> b = {nav::ix::att, nav::ix::vel, nav::ix::pos, nav::ix::ba, nav::ix::bg};
-  for (const int at : {L.sa, L.sg, L.ma, L.mg, L.gg, L.gma, L.gmg})
+  for (const int at : {L.sa, L.sg, L.ma, L.mg, L.gg, L.gma, L.gmg, L.clk})
     if (at >= 0) b.push_back(at);
   std::sort(b.begin(), b.end());
   b.push_back(L.size);
