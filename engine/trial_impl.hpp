@@ -141,6 +141,7 @@ class Trial {
   sim::SatelliteFixReceiver sat_rx_;
   nav::SatelliteSet visible_;                                // this epoch's satellites (no heap per epoch)
   std::array<double, nav::kMaxSatellites> elevations_{};     // and their elevations [rad]
+  nav::RangingVariances ranging_var_{};                      // the variances the filter believes (tight coupling)
   Filter filter_;
   std::array<int, kErrorGroupCount> slot_{};  // index of each group in rec_ (-1: not recorded)
 };
@@ -220,13 +221,12 @@ std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
     const nav::RangingMeasurements& z = sat_rx_.measure_ranges(t, truth_.state(k), w_ib_b, visible_, elevations_);
     const sim::RangingErrorSpec& believed = s_.filter.model_gnss.ranging;
     const double var_rate = sim::pseudo_range_rate_variance(believed);
-    double nis = 0.0;
     for (int i = 0; i < visible_.count; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      nis += filter_.update_pseudorange(visible_.sat[u], z.pseudorange[u],
-                                        sim::pseudorange_variance(believed, elevations_[u])).nis;
-      nis += filter_.update_range_rate(visible_.sat[u], z.pseudo_range_rate[u], var_rate).nis;
+      ranging_var_.pseudorange[u] = sim::pseudorange_variance(believed, elevations_[u]);
+      ranging_var_.pseudo_range_rate[u] = var_rate;
     }
+    const double nis = filter_.update_ranging(visible_, z, ranging_var_).nis;
     const double q = analysis::chi2_sf(nis, 2.0 * visible_.count);
     return -2.0 * std::log(std::max(q, 1e-300));  // chi-square(2): Q_2(x) = exp(-x / 2)
   }

@@ -1,5 +1,13 @@
-# A car in an urban canyon: stop-and-go driving, 5 Hz GNSS with multipath
-# (correlated position error) and repeated short outages, industrial MEMS IMU.
+# A car in an urban canyon: stop-and-go driving with 90 deg turns between
+# buildings 25 m high on both sides of a 20 m street, an industrial MEMS IMU,
+# and a 5 Hz receiver tracking Groves' nominal constellation with Gauss-Markov
+# multipath and a TCXO clock. The walls follow the car's heading, so the
+# visible satellites change at every turn: mostly 2 to 4 (navmc run prints the
+# fewest, and /gnss has every epoch; `navmc plot` draws them). The filter is
+# tightly coupled: it updates with every pseudorange and range rate, even
+# where fewer than 4 satellites leave the receiver without a fix of its own.
+# Compare with the loose filter:
+#   navmc run scenarios/urban-canyon.yaml --set filter.integration=loosely_coupled
 name: urban-canyon
 duration: 8 min
 trials: 100
@@ -24,17 +32,18 @@ imu:
   preset: industrial
 gnss:
   rate: 5 Hz
-  position_noise: [2.5 m, 2.5 m, 5 m]
-  velocity_noise: 0.1 m/s
-  correlated_position_error: {sigma: [3 m, 3 m, 6 m], correlation_time: 30 s}
+  solution: least_squares
+  constellation: nominal
+  elevation_mask: 10 deg
+  urban_canyon: {street_width: 20 m, building_height: 25 m}
+  multipath: {sigma: 1 m, correlation_time: 10 s}
+  # a TCXO (Groves 14.2.7: S_cphi ~ 0.01 m^2/s, S_cf ~ 0.04 m^2/s^3)
+  receiver_clock: {offset: {value: 10000 m, sigma: 30 m}, drift: {value: 100 m/s, sigma: 1 m/s},
+                   phase_psd: 0.01 m^2/s, frequency_psd: 0.04 m^2/s^3}
   lever_arm: [0.3 m, 0 m, -1.1 m]
-  outages:
-    - {start: 90 s, duration: 15 s}
-    - {start: 200 s, duration: 25 s}
-    - {start: 330 s, duration: 20 s}
 initial_errors:
   attitude: [0.5 deg, 0.5 deg, 3 deg]
   velocity: 0.2 m/s
   position: 5 m
-filter: {architecture: closed_loop, states: scale_factors}
+filter: {architecture: closed_loop, states: scale_factors, integration: tightly_coupled}
 output: {rate: 1 Hz}

@@ -17,7 +17,14 @@ BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
 # No LSan suppressions: no leak was reported, libgomp's included.
 EXCLUDE="${SANITIZE_EXCLUDE:-}"
 ./tools/setup.sh
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAVMC_SANITIZE=ON >/dev/null
+# -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-state-size units of the
+# filter and the trial (cmake/StateSizes.cmake, 17 sizes each) dominate the
+# build, and under ASan they compile 3x faster (measured 2026-12-18, GCC 12,
+# the 48-state units: filter 99 s -> 33 s, trial 74 s -> 35 s); -g1 keeps the
+# line tables the sanitizers' stack traces need. -O1 is the optimization
+# level the AddressSanitizer documentation recommends for reasonable speed.
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAVMC_SANITIZE=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:halt_on_error=1:strict_string_checks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"

@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 
 #include "nav/filter/kalman.hpp"
+#include "nav/gnss/least_squares.hpp"
 #include "nav/gnss/satellite.hpp"
 #include "nav/ins/error_model.hpp"
 #include "nav/ins/error_state.hpp"
@@ -129,12 +130,21 @@ class InsGnssFilter {
   UpdateResult update_position_velocity(const Vector3d& r_ea_e, const Vector3d& v_ea_e,
                                         const Eigen::Matrix<double, 6, 6>& R_e);
 
-  /// Tight coupling (layout().clk >= 0): the pseudorange rho [m] of one
-  /// satellite, of variance var [m^2], and its pseudo-range rate [m/s] of
-  /// variance [m^2/s^2] (nav/gnss/tightly_coupled.hpp); each a scalar update
-  /// with its own gate (dim 1).
-  UpdateResult update_pseudorange(const SatelliteState& sat, double rho, double var);
-  UpdateResult update_range_rate(const SatelliteState& sat, double rate, double var);
+  /// Tight coupling (layout().clk >= 0), one GNSS epoch: the pseudorange and
+  /// then the pseudo-range rate of each satellite of `sats`
+  /// (nav/gnss/tightly_coupled.hpp) with the variances `var`, as sequential
+  /// scalar updates, each with its own gate (dim 1), all linearized at the
+  /// state of the epoch (the innovation of each is z - H x with the x of the
+  /// updates before it); closed loop feeds back and resets once, after the
+  /// last. Returns the count of scalar updates, of accepted ones, and the sum
+  /// of their NIS (independent innovations: chi-square with `measurements`
+  /// dof for a consistent filter).
+  struct RangingUpdate {
+    int measurements = 0;
+    int accepted = 0;
+    double nis = 0.0;
+  };
+  RangingUpdate update_ranging(const SatelliteSet& sats, const RangingMeasurements& z, const RangingVariances& var);
   /// The receiver clock estimate (tight coupling): offset [m] and drift [m/s]
   /// of the applied estimate, minus the estimated error in open loop.
   double clock_offset() const { return layout_.clk >= 0 ? clock_offset_ - x_(layout_.clk) : 0.0; }
@@ -168,7 +178,8 @@ class InsGnssFilter {
  private:
   template <int M>
   UpdateResult apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
-                            const Eigen::Matrix<double, M, M>& R);
+                            const Eigen::Matrix<double, M, M>& R, bool feedback = true);
+  void feed_back();
   void refresh_sensor_correction();
   void propagate_clock(double T, StateVector* x);
 

@@ -146,8 +146,13 @@ void InsGnssFilter<N>::propagate_clock(double T, StateVector* x) {
 template <int N>
 template <int M>
 UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
-                                            const Eigen::Matrix<double, M, M>& R) {
-  const KalmanUpdateResult<N, M> k = joseph_update<N, M>(x_, P_, z, H, R, config_.gate_threshold, layout_.estimated);
+                                            const Eigen::Matrix<double, M, M>& R, bool feedback) {
+  KalmanUpdateResult<N, M> k;
+  if constexpr (M == 1) {
+    k = scalar_joseph_update<N>(x_, P_, z(0), H, R(0, 0), config_.gate_threshold, layout_.estimated);
+  } else {
+    k = joseph_update<N, M>(x_, P_, z, H, R, config_.gate_threshold, layout_.estimated);
+  }
   UpdateResult out;
   out.accepted = k.accepted;
   out.nis = k.nis;
@@ -161,18 +166,22 @@ UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z
     ++rejected_updates_;
     return out;
   }
-  if (config_.architecture == Architecture::closed_loop) {
-    // seed (22)-(24): feed back and reset
-    ins_ = remove_nav_error(ins_, x_.template head<9>());
-    applied_ = add_sensor_states<N>(applied_, x_, layout_);
-    refresh_sensor_correction();
-    if (layout_.clk >= 0) {  // errors "estimated minus true": c = c^ - dc
-      clock_offset_ -= x_(layout_.clk);
-      clock_drift_ -= x_(layout_.clk + 1);
-    }
-    x_.setZero();
-  }
+  if (feedback) feed_back();
   return out;
+}
+
+template <int N>
+void InsGnssFilter<N>::feed_back() {
+  if (config_.architecture != Architecture::closed_loop) return;
+  // seed (22)-(24): feed back and reset
+  ins_ = remove_nav_error(ins_, x_.template head<9>());
+  applied_ = add_sensor_states<N>(applied_, x_, layout_);
+  refresh_sensor_correction();
+  if (layout_.clk >= 0) {  // errors "estimated minus true": c = c^ - dc
+    clock_offset_ -= x_(layout_.clk);
+    clock_drift_ -= x_(layout_.clk + 1);
+  }
+  x_.setZero();
 }
 
 template <int N>
@@ -192,21 +201,32 @@ UpdateResult InsGnssFilter<N>::update_position_velocity(const Vector3d& r_ea_e, 
 }
 
 template <int N>
-UpdateResult InsGnssFilter<N>::update_pseudorange(const SatelliteState& sat, double rho, double var) {
-  if (layout_.clk < 0) throw std::logic_error("InsGnssFilter::update_pseudorange: loosely coupled filter (no clock states)");
+typename InsGnssFilter<N>::RangingUpdate InsGnssFilter<N>::update_ranging(const SatelliteSet& sats,
+                                                                        const RangingMeasurements& z,
+                                                                        const RangingVariances& var) {
+  if (layout_.clk < 0) throw std::logic_error("InsGnssFilter::update_ranging: loosely coupled filter (no clock states)");
   flush_covariance();
-  const LinearMeasurement<1, N> m = pseudorange_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b,
-                                                                clock_offset_, clock_drift_, sat, rho, var, layout_);
-  return apply_update<1>(m.z, m.H, m.R);
-}
-
-template <int N>
-UpdateResult InsGnssFilter<N>::update_range_rate(const SatelliteState& sat, double rate, double var) {
-  if (layout_.clk < 0) throw std::logic_error("InsGnssFilter::update_range_rate: loosely coupled filter (no clock states)");
-  flush_covariance();
-  const LinearMeasurement<1, N> m = range_rate_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b,
-                                                               clock_offset_, clock_drift_, sat, rate, var, layout_);
-  return apply_update<1>(m.z, m.H, m.R);
+  RangingUpdate out;
+  // The rows of every satellite at this epoch's state (tightly_coupled.hpp).
+  const TightlyCoupledRows<N> rows(ins_, w_ib_b_, f_ib_b_, A_g_, config_.lever_arm_b, layout_);
+  bool any = false;
+  for (int j = 0; j < sats.count; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const LinearMeasurement<1, N> m[2] = {
+        rows.pseudorange(sats.sat[u], clock_offset_, clock_drift_, z.pseudorange[u], var.pseudorange[u]),
+        rows.range_rate(sats.sat[u], clock_offset_, clock_drift_, z.pseudo_range_rate[u], var.pseudo_range_rate[u])};
+    for (const LinearMeasurement<1, N>& mi : m) {
+      const UpdateResult r = apply_update<1>(mi.z, mi.H, mi.R, false);
+      ++out.measurements;
+      out.nis += r.nis;
+      if (r.accepted) {
+        ++out.accepted;
+        any = true;
+      }
+    }
+  }
+  if (any) feed_back();
+  return out;
 }
 
 template <int N>

@@ -251,4 +251,47 @@ KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Ma
   return detail::joseph_update_kernel<N, M>(x, P, z, H, R, gate_threshold, estimated);
 }
 
+/// The same update for one scalar measurement z = h x + v, v ~ N(0, r), in
+/// O(N^2) (tight coupling: one update per pseudorange and range rate). With
+/// a = P^- h^T, S = h a + r, K = a / S (consider rows zeroed), the Joseph
+/// form (seed (20)) expands exactly, for any gain, to the rank-one terms
+///   P^+ = (I - K h) P^- (I - K h)^T + K r K^T = P^- - K a^T - a K^T + (h a + r) K K^T,
+/// evaluated on the upper triangle and mirrored. Its rounding is eps |P| per
+/// element like the simple form's; unlike joseph_update's Gram form it does
+/// not keep P^+ positive semi-definite by construction: that takes an N^3
+/// factorization per scalar (measured with joseph_update<N, 1> in its place:
+/// tight coupling at 1.6x the loosely coupled cost per trial-epoch, against
+/// 1.0x with this; README "GNSS satellites"). Gate and rejection as
+/// joseph_update (dof 1).
+template <int N>
+KalmanUpdateResult<N, 1> scalar_joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, double z,
+                                              const Eigen::Matrix<double, 1, N>& h, double r, double gate_threshold,
+                                              int estimated) {
+  KalmanUpdateResult<N, 1> out;
+  Eigen::Matrix<double, N, 1> a;
+  a.noalias() = P * h.transpose();  // P symmetric: P h^T
+  const double S = h.dot(a) + r;
+  out.S(0, 0) = S;
+  out.innovation(0) = z - h.dot(x);
+  if (!(S > 0.0)) {
+    out.innovation_cov_ok = false;
+    return out;
+  }
+  out.nis = out.innovation(0) * out.innovation(0) / S;
+  if (gate_threshold > 0.0 && !(out.nis <= gate_threshold)) {
+    out.gated = true;
+    return out;
+  }
+  Eigen::Matrix<double, N, 1> K = a / S;
+  if (estimated < N) K.tail(N - estimated).setZero();
+  x += K * out.innovation(0);
+  const double s_kk = h.dot(a) + r;  // (h a + r), = S
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i <= j; ++i) P(i, j) += -K(i) * a(j) - a(i) * K(j) + s_kk * K(i) * K(j);
+  P = P.template selfadjointView<Eigen::Upper>();
+  out.K.col(0) = K;
+  out.accepted = true;
+  return out;
+}
+
 }  // namespace navmc::nav

@@ -33,6 +33,17 @@ std::string data(const std::string& f) { return std::string(NAVMC_SOURCE_DIR) + 
 const std::vector<std::string> kLeastSquares = {"gnss.solution=least_squares"};
 const std::vector<std::string> kWhiteOnly = {"gnss.solution=least_squares", "gnss.signal_in_space=0 m",
                                              "gnss.ionosphere=0 m", "gnss.troposphere=0 m"};
+// A receiver clock to estimate: a TCXO's noise (Groves 14.2.7 gives S_cphi ~
+// 0.01 m^2/s, S_cf ~ 0.04 m^2/s^3) and an initial uncertainty.
+const char* const kClock =
+    "gnss.receiver_clock={offset: {value: 10000 m, sigma: 30 m}, drift: {value: 100 m/s, sigma: 1 m/s}, "
+    "phase_psd: 0.01 m^2/s, frequency_psd: 0.04 m^2/s^3}";
+const char* const kTight = "filter.integration=tightly_coupled";
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
 
 struct SatRun {
   app::Scenario s;
@@ -50,15 +61,10 @@ SatRun run(std::vector<std::string> set) {
   return x;
 }
 
-}  // namespace
-
-TEST(Satellites, WhiteCodeNoiseFixesKeepTheFilterConsistent) {
-  // Code noise alone (no per-satellite biases): each fix's error is white
-  // with the covariance the receiver reports, to first order, so the matched
-  // filter passes the gate of Engine.MatchedFilterIsConsistent: ANEES inside
-  // the 95% interval at >= 85% of epochs, mean NIS inside its 99.9% interval.
-  const SatRun x = run(kWhiteOnly);
-  const auto& st = *x.r.stats;
+// The gate of Engine.MatchedFilterIsConsistent: ANEES of position, velocity
+// and attitude inside the 95% interval at >= 85% of epochs; the mean NIS over
+// all updates and trials inside its 99.9% chi-square interval.
+void expect_passes_gate(const analysis::EnsembleAccumulator& st) {
   const auto& L = st.layout();
   EXPECT_GE(st.nees_inside_share(L.nees_index("nees_position")), 0.85);
   EXPECT_GE(st.nees_inside_share(L.nees_index("nees_velocity")), 0.85);
@@ -68,7 +74,50 @@ TEST(Satellites, WhiteCodeNoiseFixesKeepTheFilterConsistent) {
   const auto bounds = analysis::chi2_interval(static_cast<double>(all) * L.nis_dof, 0.999);
   EXPECT_GT(m, bounds.lower / static_cast<double>(all));
   EXPECT_LT(m, bounds.upper / static_cast<double>(all));
+}
+
+}  // namespace
+
+TEST(Satellites, WhiteCodeNoiseFixesKeepTheFilterConsistent) {
+  // Code noise alone (no per-satellite biases): each fix's error is white
+  // with the covariance the receiver reports, to first order, so the matched
+  // filter passes the gate of Engine.MatchedFilterIsConsistent: ANEES inside
+  // the 95% interval at >= 85% of epochs, mean NIS inside its 99.9% interval.
+  const SatRun x = run(kWhiteOnly);
+  const auto& st = *x.r.stats;
+  expect_passes_gate(st);
   EXPECT_GT(st.nis_count().minCoeff(), 0);  // every epoch had a fix (>= 4 satellites)
+}
+
+TEST(Satellites, TightlyCoupledMatchedFilterPassesTheGate) {
+  // Tight coupling with code and range-rate noise only and a noisy receiver
+  // clock, all of which the filter models (two clock states): the same gate
+  // as the loose filter above, the NIS with kTightNisDof = 2 dof per epoch
+  // (each epoch's chi-square(2 x satellites) NIS mapped to equal probability).
+  const SatRun x = run(with(kWhiteOnly, {kClock, kTight}));
+  const auto& st = *x.r.stats;
+  const auto& L = st.layout();
+  EXPECT_EQ(L.nis_dof, 2);
+  expect_passes_gate(st);
+  EXPECT_EQ(x.r.summary.rejected_updates, 0);
+}
+
+TEST(Satellites, TightCouplingWithThreeSatellitesBeatsLooseCoupling) {
+  // A street 20 m wide between 20 m walls along the car's heading leaves 3
+  // satellites for the whole minute (checked on the sky): the receiver has no
+  // fix, so the loose filter coasts on the INS, while the tight filter still
+  // updates with 3 pseudoranges and range rates and its clock states.
+  // Measured: time-RMS horizontal error 25.9 m loose, 6.26 m tight (x4.1);
+  // asserted: tight below half of loose.
+  const std::vector<std::string> canyon = {"duration=60 s", "trials=50", "gnss.solution=least_squares",
+                                           "gnss.urban_canyon={street_width: 20 m, building_height: 20 m}", kClock};
+  const SatRun loose = run(canyon);
+  const SatRun tight = run(with(canyon, {kTight}));
+  const engine::GnssSky sky = engine::make_gnss_sky(loose.s, loose.truth);
+  for (int j = 0; j < sky.epochs(); ++j) ASSERT_EQ(sky.visible_count(j), 3) << "epoch " << j;
+  EXPECT_EQ(loose.r.stats->nis_count().sum(), 0);  // no fix: free inertial
+  EXPECT_GT(tight.r.stats->nis_count().sum(), 0);
+  EXPECT_LT(tight.r.summary.time_rms_horizontal, 0.5 * loose.r.summary.time_rms_horizontal);
 }
 
 TEST(Satellites, ConstantPerSatelliteErrorsMakeTheLooseFilterOverconfident) {
@@ -136,6 +185,7 @@ TEST(Satellites, ResultFileCarriesTheSkyAndThreadsDoNotChangeABit) {
   // file's statistics are bitwise the same on 1 and 2 threads.
   const fs::path dir = fs::temp_directory_path() / fs::path(std::to_string(::getpid())).concat("_navmc_sat");
   fs::create_directories(dir);
+  for (const bool tight : {false, true}) {
   std::vector<std::vector<double>> stats;
   for (int threads : {1, 2}) {
     app::RunCommand c;
@@ -148,6 +198,7 @@ TEST(Satellites, ResultFileCarriesTheSkyAndThreadsDoNotChangeABit) {
     c.quiet = true;
     c.force = true;
     c.set = {"duration=2 min", "gnss.solution=least_squares"};
+    if (tight) c.set.push_back(kTight);
     ASSERT_EQ(app::cmd_run(c), 0);
     auto f = analysis::h5::File::open_read(c.output);
     stats.push_back(f.root().read("errors/position_ned/rms").data);
@@ -165,5 +216,6 @@ TEST(Satellites, ResultFileCarriesTheSkyAndThreadsDoNotChangeABit) {
   }
   ASSERT_EQ(stats[0].size(), stats[1].size());
   for (std::size_t i = 0; i < stats[0].size(); ++i) EXPECT_EQ(stats[0][i], stats[1][i]);
+  }
   fs::remove_all(dir);
 }

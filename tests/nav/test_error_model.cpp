@@ -15,6 +15,7 @@
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/core/rotation.hpp"
+#include "nav/filter/ins_gnss_filter.hpp"
 #include "nav/ins/error_model.hpp"
 #include "nav/ins/error_state.hpp"
 #include "nav/ins/mechanization.hpp"
@@ -295,7 +296,58 @@ TEST(StateLayout, EverySizeIsInstantiated) {
       for (unsigned consider = 0; consider < 8; ++consider) {
         const int n = state_layout(st, gm, consider).size;
         EXPECT_NE(std::find(std::begin(kStateSizes), std::end(kStateSizes), n), std::end(kStateSizes)) << n;
+        EXPECT_NE(std::find(std::begin(kLooseStateSizes), std::end(kLooseStateSizes), n), std::end(kLooseStateSizes));
       }
+  // Tight coupling: + 2 clock states after the estimated blocks, no consider list.
+  for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
+    for (const bool gm : {false, true}) {
+      const StateLayout L = state_layout(st, gm, kNoTerms, true);
+      EXPECT_EQ(L.size, state_layout(st, gm).size + 2);
+      EXPECT_EQ(L.clk, L.size - 2);
+      EXPECT_EQ(L.estimated, L.size);
+      EXPECT_NE(std::find(std::begin(kTightStateSizes), std::end(kTightStateSizes), L.size), std::end(kTightStateSizes))
+          << L.size;
+    }
+}
+
+// The clock block (tight coupling) over T: P <- Phi P Phi^T + Q with
+// Phi = [1 T; 0 1] and the exact two-state clock noise, computed here by a
+// dense product, against the filter's propagation with a stationary,
+// error-free IMU (the clock block is decoupled from the INS errors).
+TEST(StateLayout, ClockStatesPropagateAsATwoStateClock) {
+  FilterConfig cfg;
+  cfg.integration = Integration::tightly_coupled;
+  cfg.clock_phase_psd = 0.01;
+  cfg.clock_frequency_psd = 0.04;
+  cfg.clock_offset = 100.0;
+  cfg.clock_drift = 2.0;
+  const StateLayout L = state_layout(cfg);
+  ASSERT_EQ(L.size, 17);
+  const Vector3d r = geodetic_to_ecef({0.7, 0.1, 0.0});
+  NavState s;
+  s.r_eb_e = r;
+  s.C_b_e = C_e_n(0.7, 0.1).transpose();
+  Eigen::Matrix<double, 17, 17> P0 = Eigen::Matrix<double, 17, 17>::Identity() * 1e-4;
+  P0(15, 15) = 25.0;
+  P0(16, 16) = 0.5;
+  P0(15, 16) = P0(16, 15) = 0.3;
+  P0(15, 6) = P0(6, 15) = 1e-5;  // a clock-position correlation carried along
+  InsGnssFilter<17> f(cfg, s, P0);
+  const double T = 2.0;
+  f.flush_covariance();
+  ImuIncrement inc;  // any increment: the clock block does not see it
+  inc.dv_ib_b = Vector3d(0.0, 0.0, -9.8 * 0.01);
+  inc.dtheta_ib_b = Vector3d::Zero();
+  for (int k = 0; k < 200; ++k) f.propagate(inc, T / 200.0);
+  f.flush_covariance();
+  Eigen::Matrix2d Phi;
+  Phi << 1.0, T, 0.0, 1.0;
+  Eigen::Matrix2d Q;
+  Q << 0.01 * T + 0.04 * T * T * T / 3.0, 0.04 * T * T / 2.0, 0.04 * T * T / 2.0, 0.04 * T;
+  const Eigen::Matrix2d expect = Phi * P0.block<2, 2>(15, 15) * Phi.transpose() + Q;
+  EXPECT_NEAR((f.P().block<2, 2>(15, 15) - expect).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  EXPECT_NEAR(f.clock_offset(), 100.0 + 2.0 * T, 1e-9);
+  EXPECT_DOUBLE_EQ(f.clock_drift(), 2.0);
 }
 
 TEST(ErrorDynamics, GaussMarkovAndRandomWalkSensorBlocks) {

@@ -119,6 +119,50 @@ TEST(Kalman, InnovationNisAndGate) {
 
 // Joseph form over 10^6 predict/update cycles with an ill-conditioned R
 // (condition number 1e12): P stays exactly symmetric and positive definite.
+TEST(Kalman, ScalarJosephUpdateEqualsTheDenseJosephForm) {
+  // scalar_joseph_update against the Joseph form written out densely here:
+  // K = P h^T / (h P h^T + r), x+ = x + K (z - h x),
+  // P+ = (I - K h) P (I - K h)^T + K r K^T; with the consider rows of K
+  // zeroed (Schmidt), where the same formula holds for that gain.
+  constexpr int N = 17;
+  Eigen::Matrix<double, N, N> A;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) A(i, j) = std::sin(1.0 + 3.0 * i + 7.0 * j) + (i == j ? 3.0 : 0.0);
+  const Eigen::Matrix<double, N, N> P0 = A * A.transpose();
+  Eigen::Matrix<double, 1, N> h;
+  for (int j = 0; j < N; ++j) h(j) = std::cos(0.5 + 2.0 * j);
+  Eigen::Matrix<double, N, 1> x0;
+  for (int j = 0; j < N; ++j) x0(j) = 0.1 * std::sin(0.3 * j);
+  const double r = 0.7, z = 1.3;
+  for (const int estimated : {N, N - 4}) {
+    Eigen::Matrix<double, N, 1> x = x0;
+    Eigen::Matrix<double, N, N> P = P0;
+    const auto k = scalar_joseph_update<N>(x, P, z, h, r, 0.0, estimated);
+    ASSERT_TRUE(k.accepted);
+    const double S = (h * P0 * h.transpose())(0, 0) + r;
+    Eigen::Matrix<double, N, 1> K = P0 * h.transpose() / S;
+    K.tail(N - estimated).setZero();
+    const double v = z - (h * x0)(0, 0);
+    const Eigen::Matrix<double, N, N> IKh = Eigen::Matrix<double, N, N>::Identity() - K * h;
+    const Eigen::Matrix<double, N, N> P_ref = IKh * P0 * IKh.transpose() + r * K * K.transpose();
+    EXPECT_NEAR(k.nis, v * v / S, 1e-12 * v * v / S);
+    EXPECT_LT((x - (x0 + K * v)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((P - P_ref).cwiseAbs().maxCoeff(), 1e-11 * P0.cwiseAbs().maxCoeff());
+    EXPECT_EQ(P, P.transpose());
+    if (estimated < N) {  // considered states keep their covariance
+      EXPECT_EQ((P.bottomRightCorner<4, 4>()), (P0.bottomRightCorner<4, 4>()));
+    }
+  }
+  // A gated update leaves x and P untouched.
+  Eigen::Matrix<double, N, 1> x = x0;
+  Eigen::Matrix<double, N, N> P = P0;
+  const auto g = scalar_joseph_update<N>(x, P, 1e6, h, r, 3.84, N);
+  EXPECT_FALSE(g.accepted);
+  EXPECT_TRUE(g.gated);
+  EXPECT_EQ(x, x0);
+  EXPECT_EQ(P, P0);
+}
+
 TEST(Kalman, JosephKeepsCovariancePositiveDefiniteWithIllConditionedR) {
   constexpr int N = 3;
   SquareMatrix<N> Phi;

@@ -1,0 +1,25 @@
+# expect: filter.integration
+name: bad
+duration: 120 s
+trials: 4
+seed: 1
+trajectory:
+  start: {latitude: 45 deg, longitude: 7 deg, height: 300 m, heading: 30 deg}
+imu:
+  rate: 100 Hz
+  preset: tactical
+gnss:
+  rate: 1 Hz
+  position_noise: 2 m
+  velocity_noise: 0.1 m/s
+  outages:
+    - {start: 30 s, duration: 20 s}
+initial_errors:
+  attitude: 0.1 deg
+  velocity: 0.1 m/s
+  position: 2 m
+filter:
+  architecture: closed_loop
+  states: biases
+  integration: tight
+output: {rate: 1 Hz}
