@@ -20,9 +20,7 @@ const nav::RangingMeasurements& SatelliteFixReceiver::measure_ranges(
 bool SatelliteFixReceiver::measure(double t, const nav::NavState& truth, const Vector3d& w_ib_b,
                                    const nav::SatelliteSet& sats,
                                    const std::array<double, nav::kMaxSatellites>& elevations, GnssFix& out) {
-  const Vector3d r_ea_e = antenna_position(truth, lever_arm_b_);
-  const Vector3d v_ea_e = antenna_velocity(truth, w_ib_b, lever_arm_b_);
-  ranging_.measure(t, r_ea_e, v_ea_e, sats, elevations, meas_);
+  (void)measure_ranges(t, truth, w_ib_b, sats, elevations);
   const double var_rate = pseudo_range_rate_variance(believed_);
   for (int j = 0; j < sats.count; ++j) {
     var_.pseudorange[static_cast<std::size_t>(j)] = pseudorange_variance(believed_, elevations[static_cast<std::size_t>(j)]);
