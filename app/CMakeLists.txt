@@ -6,6 +6,7 @@ add_library(navmc_config
   config/units.cpp
   config/node.cpp
   config/sensors_config.cpp
+  config/vehicle_config.cpp
   config/trajectory_config.cpp
   config/checks_config.cpp
 )

@@ -69,7 +69,12 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out,
     std::printf("  %-38s %12lld\n", "fewest visible satellites", static_cast<long long>(sky->min_satellites));
     std::printf("  %-38s %12.4g\n", "largest PDOP", sky->max_pdop);
   }
-  std::printf("  %-38s %12lld\n", "rejected GNSS updates", static_cast<long long>(m.rejected_updates));
+  for (const auto& [name, total] : m.events) {  // the land-vehicle aids
+    const std::string label = name + " updates per trial";
+    std::printf("  %-38s %12.1f\n", label.c_str(), m.trials > 0 ? static_cast<double>(total) / m.trials : 0.0);
+  }
+  std::printf("  %-38s %12lld\n", s.filter.aiding.any() ? "rejected updates (gate)" : "rejected GNSS updates",
+              static_cast<long long>(m.rejected_updates));
   std::printf("  %-38s %12lld\n", "saturated IMU samples", static_cast<long long>(m.saturated_samples));
   std::printf("  %-38s %12d\n", "diverged trials (excluded)", m.diverged_trials);
   std::printf("  results: %s\n", out.string().c_str());

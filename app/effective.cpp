@@ -74,6 +74,38 @@ void initial(std::ostream& os, const std::string& ind, const InitialErrorSpec& e
      << "}\n";
 }
 
+void vehicle(std::ostream& os, const std::string& ind, const sim::VehicleSpec& v) {
+  os << ind << "mounting: {sigma: " << v3(v.mounting_sigma, kDeg, "deg")
+     << ", value: " << v3(v.mounting_value, kDeg, "deg") << "}  # roll, pitch, yaw of the IMU in the vehicle frame\n";
+  os << ind << "constraint_noise: {lateral: " << q(v.lateral_noise, 1.0, "m/s")
+     << ", vertical: " << q(v.vertical_noise, 1.0, "m/s") << "}\n";
+  os << ind << "stationary_noise: {velocity: " << q(v.zero_velocity_noise, 1.0, "m/s")
+     << ", angular_rate: " << q(v.zero_rate_noise, kDeg, "deg/s") << "}\n";
+  const sim::OdometerSpec& o = v.odometer;
+  if (!o.enabled) {
+    os << ind << "# odometer: none\n";
+    return;
+  }
+  os << ind << "odometer:\n";
+  const std::string in = ind + "  ";
+  os << in << "rate: " << q(o.rate_hz, 1.0, "Hz") << "\n";
+  os << in << "lever_arm: " << v3(o.lever_arm_b, 1.0, "m") << "\n";
+  os << in << "scale_factor: {sigma: " << q(o.scale_factor_sigma, 1e-2, "%")
+     << ", value: " << q(o.scale_factor_value, 1e-2, "%") << "}\n";
+  os << in << "noise: " << q(o.noise, 1.0, "m/s") << "\n";
+  os << in << "quantization: " << q(o.quantization, 1.0, "m") << "  # 0: none\n";
+}
+
+void aiding(std::ostream& os, const std::string& ind, const engine::AidingSpec& a) {
+  os << ind << "odometer: " << yes(a.odometer) << "\n";
+  os << ind << "nonholonomic: " << yes(a.nonholonomic) << "\n";
+  os << ind << "zero_velocity: " << yes(a.zero_velocity) << "\n";
+  os << ind << "zero_angular_rate: " << yes(a.zero_angular_rate) << "\n";
+  os << ind << "rate: " << q(a.rate_hz, 1.0, "Hz") << "  # NHC, and ZUPT / ZARU with scenario detection\n";
+  os << ind << "stationary: {detection: " << words::text_of(a.detection)
+     << ", window: " << q(a.detector.window, 1.0, "s") << ", accel_std: " << q(a.detector.accel_std, 1.0, "m/s^2")
+     << ", gyro_rate: " << q(a.detector.gyro_rate, kDeg, "deg/s") << "}\n";
+}
 
 // "21 states" or "42 states: 15 estimated, 27 considered".
 std::string state_summary(const nav::StateLayout& L) {
@@ -107,6 +139,12 @@ std::string describe_effective(const Scenario& s) {
   gnss(os, "  ", s.gnss);
   os << "initial_errors:\n";
   initial(os, "  ", s.initial_errors);
+  if (s.vehicle.present) {
+    os << "vehicle:\n";
+    vehicle(os, "  ", s.vehicle);
+  } else {
+    os << "# vehicle: none (land-vehicle aiding needs a vehicle: block)\n";
+  }
   const FilterSpec& f = s.filter;
   os << "filter:\n"
      << "  architecture: " << words::text_of(f.options.architecture) << "\n"
@@ -122,12 +160,19 @@ std::string describe_effective(const Scenario& s) {
      << "  use_velocity: " << yes(f.use_velocity) << "\n"
      << (f.gate_probability > 0.0 ? "  gate: {probability: " + q(f.gate_probability, 1.0, "") + "}\n"
                                   : std::string("  # gate: off (no innovation gate)\n"))
-     << "  model:\n    imu:\n";
+     << "  aiding:"
+     << (f.options.vehicle_states ? "  # + 3 vehicle states (odometer scale factor, mounting pitch and yaw)" : "") << "\n";
+  aiding(os, "    ", f.aiding);
+  os << "  model:\n    imu:\n";
   imu(os, "      ", f.model_imu);
   os << "    gnss:\n";
   gnss(os, "      ", f.model_gnss);
   os << "    initial_errors:\n";
   initial(os, "      ", f.model_initial);
+  if (f.model_vehicle.present) {
+    os << "    vehicle:\n";
+    vehicle(os, "      ", f.model_vehicle);
+  }
   os << "output: {rate: " << q(s.output.rate_hz, 1.0, "Hz") << ", per_trial: " << yes(s.output.per_trial) << "}\n";
   os << "# checks: " << (s.has_checks ? std::to_string(s.checks.size()) + " declared" : std::string("none declared"))
      << " (--check applies the default gate when none are declared)\n";

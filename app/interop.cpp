@@ -295,6 +295,9 @@ int cmd_export(const ExportCommand& c) {
     s = load_scenario(c.scenario, c.set);
     if (s.gnss.enabled && s.gnss.uses_satellites())
       throw ConfigError(c.scenario + ": gnss.solution: least_squares cannot be exported yet (only gnss.solution: fix)");
+    if (s.filter.aiding.any())
+      throw ConfigError(c.scenario + ": filter.aiding: land-vehicle aiding cannot be exported yet (no odometer "
+                                     "format)");
     if (c.trial < 0 || c.trial >= s.trials)
       throw ConfigError("--trial " + std::to_string(c.trial) + ": the scenario has trials 0.." + std::to_string(s.trials - 1));
     dir = c.output.empty() ? fs::path("results/" + s.name + "-trial" + std::to_string(c.trial) + "-" + c.format)
@@ -332,6 +335,8 @@ int cmd_replay(const ReplayCommand& c) {
   fs::path out;
   try {
     s = load_scenario(c.config, c.set);
+    if (s.filter.aiding.any())
+      throw ConfigError(c.config + ": filter.aiding: replay takes IMU and GNSS logs only (no odometer yet)");
     d = read_data(c.imu, c.gnss, c.truth, c.initial);
     out = prepare_output(c.output, "results/" + s.name + "-replay.h5", c.force);
   } catch (const ConfigError& e) {

@@ -10,6 +10,7 @@
 #include "app/config/filter_words.hpp"
 #include "app/config/sensors_config.hpp"
 #include "app/config/trajectory_config.hpp"
+#include "app/config/vehicle_config.hpp"
 
 namespace navmc::app {
 namespace fs = std::filesystem;
@@ -131,17 +132,6 @@ InitialErrorSpec parse_initial_errors(const std::optional<Node>& n) {
   return s;
 }
 
-// The value of an enumerated key from its table of words (filter_words.hpp).
-template <class E, std::size_t K>
-E choose(const Node& n, const words::Word<E> (&table)[K]) {
-  std::vector<std::string_view> texts;
-  for (const auto& w : table) texts.push_back(w.text);
-  const std::string s = n.choice(texts);
-  for (const auto& w : table)
-    if (s == w.text) return w.value;
-  return table[0].value;  // not reached: choice() accepts only the words of the table
-}
-
 std::int64_t ratio(double rate_hi, double rate_lo, const Node& n, const char* what) {
   const double r = rate_hi / rate_lo;
   const std::int64_t k = std::llround(r);
@@ -149,6 +139,47 @@ std::int64_t ratio(double rate_hi, double rate_lo, const Node& n, const char* wh
     n.fail(std::string("the IMU rate must be an integer multiple of the ") + what + " rate (ratio " +
            std::to_string(r) + ")");
   return k;
+}
+
+// A sensor or update rate of a scenario: at most the IMU rate, and dividing it
+// (so that its epochs fall on IMU samples).
+void check_rate(double imu_rate_hz, double rate_hz, const Node& n, const char* what) {
+  if (rate_hz > imu_rate_hz * (1.0 + 1e-9)) {
+    std::ostringstream os;
+    os << "the " << what << " rate " << rate_hz << " Hz is above the IMU rate " << imu_rate_hz << " Hz";
+    n.fail(os.str());
+  }
+  ratio(imu_rate_hz, rate_hz, n, what);
+}
+
+// filter.aiding against the rest of the scenario (the block itself: parse_aiding).
+void check_aiding(const Scenario& s, const Node& aiding) {
+  const engine::AidingSpec& a = s.filter.aiding;
+  for (const char* key : {"odometer", "nonholonomic", "zero_velocity", "zero_angular_rate"}) {
+    const auto k = aiding.get(key);
+    if (k && k->boolean() && !s.vehicle.present) k->fail("needs a vehicle: block");
+  }
+  if (a.odometer && !s.vehicle.odometer.enabled)
+    aiding["odometer"].fail("needs vehicle.odometer (the vehicle has no odometer)");
+  if (a.vehicle_states() && s.filter.options.integration == nav::Integration::tightly_coupled)
+    aiding.fail("land-vehicle aiding with tight coupling is not offered (odometer and nonholonomic need "
+                "filter.integration: loosely_coupled)");
+  // The aiding rate paces NHC and, with scenario detection, ZUPT / ZARU; checked only then,
+  // so that the default 10 Hz does not bind a scenario that uses neither.
+  const bool stationary_scenario = a.stationary_updates() && a.detection == engine::StationaryDetection::scenario;
+  if (a.nonholonomic || stationary_scenario) {
+    const auto r = aiding.get("rate");
+    check_rate(s.imu.rate_hz, a.rate_hz, r ? *r : aiding, r ? "aiding" : "aiding (default 10 Hz)");
+  }
+  if (a.stationary_updates() && a.detection == engine::StationaryDetection::imu &&
+      a.detector.window * s.imu.rate_hz < 2.0 - 1e-9) {
+    const auto st = aiding.get("stationary");
+    const auto w = st ? st->get("window") : std::nullopt;
+    std::ostringstream os;
+    os << "the detection window must hold at least 2 IMU samples (" << 2.0 / s.imu.rate_hz << " s at "
+       << s.imu.rate_hz << " Hz)";
+    (w ? *w : aiding).fail(os.str());
+  }
 }
 
 }  // namespace
@@ -202,7 +233,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
       put(*filter, "model", model);
     }
     if (model->kind == Tree::Kind::map) {
-      for (const char* key : {"imu", "gnss", "initial_errors"}) {
+      for (const char* key : {"imu", "gnss", "initial_errors", "vehicle"}) {
         TreePtr own = child(*model, key);
         TreePtr base;
         if (std::string(key) == "imu" && own && child(*own, "preset")) {
@@ -223,8 +254,8 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   s.resolved_yaml = to_yaml(*merged);
   if (const TreePtr t = child(*merged, "trajectory")) s.trajectory_yaml = to_yaml(*t);
   const Node root(merged, "");
-  root.check_keys({"name", "duration", "trials", "seed", "trajectory", "imu", "gnss", "initial_errors", "filter",
-                   "output", "sweep", "checks", "description"});
+  root.check_keys({"name", "duration", "trials", "seed", "trajectory", "imu", "gnss", "initial_errors", "vehicle",
+                   "filter", "output", "sweep", "checks", "description"});
   s.name = root.get("name") ? root["name"].string() : fs::path(source_file).stem().string();
   if (s.name.empty() || s.name.find('/') != std::string::npos) root["name"].fail("name must be a non-empty word");
   s.duration = root["duration"].quantity_in(dims::time, 0.0, 30 * 86400.0, true);
@@ -251,6 +282,12 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   }
   s.trajectory = parse_trajectory(root["trajectory"], fs::path(source_file).parent_path().string(), s.duration);
   s.initial_errors = parse_initial_errors(root.get("initial_errors"));
+  const std::optional<Node> vehicle_node = root.get("vehicle");
+  if (vehicle_node) {
+    s.vehicle = parse_vehicle(*vehicle_node);
+    if (s.vehicle.odometer.enabled)
+      check_rate(s.imu.rate_hz, s.vehicle.odometer.rate_hz, (*vehicle_node)["odometer"]["rate"], "odometer");
+  }
 
   // output
   if (auto o = root.get("output")) {
@@ -267,19 +304,19 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   // filter
   const Node f = root["filter"];
   f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "consider",
-                "covariance_interval", "use_velocity", "gate", "model", "integration"});
+                "covariance_interval", "use_velocity", "gate", "model", "integration", "aiding"});
   FilterSpec& fs_ = s.filter;
   nav::FilterOptions& fo = fs_.options;
-  if (auto a = f.get("architecture")) fo.architecture = choose(*a, words::kArchitecture);
-  if (auto st = f.get("states")) fo.states = choose(*st, words::kStates);
-  if (auto d = f.get("discretization")) fo.discretization = choose(*d, words::kDiscretization);
-  if (auto g = f.get("gravity_gradient")) fo.gravity_gradient = choose(*g, words::kGravityGradient);
-  if (auto b = f.get("bias_model")) fo.bias_model = choose(*b, words::kBiasModel);
+  if (auto a = f.get("architecture")) fo.architecture = words::choose(*a, words::kArchitecture);
+  if (auto st = f.get("states")) fo.states = words::choose(*st, words::kStates);
+  if (auto d = f.get("discretization")) fo.discretization = words::choose(*d, words::kDiscretization);
+  if (auto g = f.get("gravity_gradient")) fo.gravity_gradient = words::choose(*g, words::kGravityGradient);
+  if (auto b = f.get("bias_model")) fo.bias_model = words::choose(*b, words::kBiasModel);
   if (auto c = f.get("consider")) {
     // filter.consider: [scale_factors, cross_couplings, g_sensitivity] (a list, or one word)
     fo.consider = nav::kNoTerms;
     auto add = [&](const Node& item) {
-      const unsigned term = choose(item, words::kConsiderTerms);
+      const unsigned term = words::choose(item, words::kConsiderTerms);
       if (term & nav::estimated_terms(fo.states))
         item.fail(std::string(words::text_of(term, words::kConsiderTerms)) + " is estimated by filter.states: " +
                   std::string(words::text_of(fo.states)) + "; a term is estimated or considered, not both");
@@ -292,7 +329,7 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
     }
   }
   if (auto i = f.get("integration")) {
-    fo.integration = choose(*i, words::kIntegration);
+    fo.integration = words::choose(*i, words::kIntegration);
     if (fo.integration == nav::Integration::tightly_coupled) {
       if (!s.gnss.enabled || !s.gnss.uses_satellites())
         i->fail("tightly_coupled needs GNSS satellites: gnss.solution: least_squares (its constellation, "
@@ -301,6 +338,11 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
         i->fail("tightly_coupled takes no filter.consider list (its clock states come after the estimated ones)");
     }
   }
+  if (auto a = f.get("aiding")) {
+    fs_.aiding = parse_aiding(*a);
+    check_aiding(s, *a);
+  }
+  fo.vehicle_states = fs_.aiding.vehicle_states();
   if (fo.discretization == nav::Discretization::van_loan && nav::state_layout(fo).size > 33)
     f["discretization"].fail("van_loan is available up to 33 states (this filter has " +
                              std::to_string(nav::state_layout(fo).size) + "); use trapezoidal");
@@ -316,12 +358,22 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
     if (!(fs_.gate_probability < 1.0)) (*g)["probability"].fail("gate probability must be below 1");
   }
   const Node model = f["model"];
-  model.check_keys({"imu", "gnss", "initial_errors"});
+  model.check_keys({"imu", "gnss", "initial_errors", "vehicle"});
   fs_.model_imu = parse_imu(model["imu"]);
   fs_.model_gnss = model.get("gnss") ? parse_gnss(model["gnss"], fs::path(s.source_file).parent_path().string()) : s.gnss;
   fs_.model_initial = parse_initial_errors(model.get("initial_errors"));
   if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
     model["imu"].fail("the filter's IMU rate must equal the IMU's rate");
+  if (auto mv = model.get("vehicle")) {
+    // merged over vehicle: above; alone only when the scenario has no vehicle
+    if (!s.vehicle.present) mv->fail("the filter's vehicle model needs a vehicle: block (the truth's vehicle)");
+    fs_.model_vehicle = parse_vehicle(*mv);
+    const sim::OdometerSpec& mo = fs_.model_vehicle.odometer;
+    if (mo.enabled && !s.vehicle.odometer.enabled)
+      (*mv)["odometer"].fail("the filter's odometer model needs vehicle.odometer (the truth's odometer)");
+    if (mo.enabled && !(std::abs(mo.rate_hz - s.vehicle.odometer.rate_hz) <= 1e-9 * s.vehicle.odometer.rate_hz))
+      (*mv)["odometer"]["rate"].fail("the filter's odometer rate must equal vehicle.odometer.rate");
+  }
   if (s.gnss.enabled && !gnss_node) root.fail("gnss is enabled but has no settings");
   if (auto c = root.get("checks")) {
     s.checks = parse_checks(*c);

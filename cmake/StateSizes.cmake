@@ -1,10 +1,11 @@
 # The sizes an error state can have (nav::kStateSizes in nav/ins/error_state.hpp:
 # every state set, with or without Gauss-Markov states, with any consider list;
-# and with the 2 clock states of tight coupling, without consider lists).
+# the same with the 3 land-vehicle states (18, 45, 51 are new sizes); and with
+# the 2 clock states of tight coupling, without consider lists).
 # The filter (nav/) and the trial (engine/) are instantiated once per size, each
 # in a unit of its own so that the sizes compile in parallel; a size missing
 # here is an undefined reference at link time, never a silent gap.
-set(NAVMC_STATE_SIZES 15 21 24 27 30 33 36 39 42 48 17 23 29 35 41 44 50)
+set(NAVMC_STATE_SIZES 15 21 24 27 30 33 36 39 42 48 18 45 51 17 23 29 35 41 44 50)
 
 # navmc_state_size_units(<target> <name> <header> <line>): adds to <target> one
 # generated source per size: `#include "<header>"`, then <line> with @N@

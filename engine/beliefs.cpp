@@ -98,6 +98,34 @@ FilterBeliefs make_beliefs(const Scenario& s) {
   }
   // The gate's dof is that of the innovation it tests.
   b.config.gate_threshold = f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, b.measurement_dim) : 0.0;
+  for (int m = 1; m <= 3; ++m)  // the land-vehicle aids: odometer 1, NHC 2, ZUPT / ZARU 3
+    b.config.aiding_gate_threshold[static_cast<std::size_t>(m)] =
+        f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, m) : 0.0;
+
+  // Land vehicle (filter.model.vehicle): the filter knows neither the
+  // mounting nor the odometer scale factor (nominal 0, like every drawn
+  // term: variance sigma^2 + value^2); the wheel lever arm it is told.
+  const sim::VehicleSpec& mv = f.model_vehicle;
+  if (f.options.vehicle_states) {
+    b.config.odometer_lever_arm_b = mv.odometer.lever_arm_b;
+    b.prior.odometer_scale = std::max(mv.odometer.scale_factor_sigma * mv.odometer.scale_factor_sigma +
+                                          mv.odometer.scale_factor_value * mv.odometer.scale_factor_value,
+                                      prior_floor::odometer_scale);
+    for (int i = 0; i < 2; ++i)
+      b.prior.mounting(i) = std::max(mv.mounting_sigma(i + 1) * mv.mounting_sigma(i + 1) +
+                                         mv.mounting_value(i + 1) * mv.mounting_value(i + 1),
+                                     prior_floor::mounting);
+  }
+  auto aid_var = [](double sigma) { return std::max(sigma * sigma, prior_floor::aid_variance); };
+  // Quantization with the remainder carried: the speed error of an output is
+  // (r_{k-1} - r_k) / T with r uniform on [0, q): variance q^2 / (6 T^2),
+  // anticorrelated at lag 1 (so treating it as white overstates the
+  // integrated effect, never understates it).
+  b.aiding.odometer = aid_var(mv.odometer.noise) + mv.odometer.quantization * mv.odometer.quantization / 6.0 *
+                                                       mv.odometer.rate_hz * mv.odometer.rate_hz;
+  b.aiding.nonholonomic = Eigen::Vector2d(aid_var(mv.lateral_noise), aid_var(mv.vertical_noise));
+  b.aiding.zero_velocity = aid_var(mv.zero_velocity_noise);
+  b.aiding.zero_angular_rate = aid_var(mv.zero_rate_noise);
 
   const InitialErrorSpec& ie = f.model_initial;
   const sim::ImuSpec& m = f.model_imu;
@@ -151,6 +179,11 @@ Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, cons
   if (L.clk >= 0) {
     P(L.clk, L.clk) = prior.clock_offset;
     P(L.clk + 1, L.clk + 1) = prior.clock_drift;
+  }
+  if (L.veh >= 0) {
+    P(L.veh, L.veh) = prior.odometer_scale;
+    P(L.veh + 1, L.veh + 1) = prior.mounting(0);
+    P(L.veh + 2, L.veh + 2) = prior.mounting(1);
   }
   return P;
 }

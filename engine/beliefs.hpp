@@ -25,6 +25,9 @@ constexpr double scale = 1e-16;     // [-]         (1e-8)
 constexpr double g_sensitivity = 1e-22;  // [(rad/s)^2/(m/s^2)^2] (1e-11 rad/s per m/s^2)
 constexpr double clock_offset = 1e-6;    // [m^2]     (1 mm)
 constexpr double clock_drift = 1e-8;     // [m^2/s^2] (0.1 mm/s)
+constexpr double odometer_scale = 1e-16; // [-]         (1e-8)
+constexpr double mounting = 1e-18;       // [rad^2]     (1 nrad)
+constexpr double aid_variance = 1e-12;   // R floor of the land-vehicle aids [(m/s)^2 or (rad/s)^2]
 }  // namespace prior_floor
 
 /// Diagonal of P0 by state block. Navigation errors in local NED at the
@@ -46,6 +49,16 @@ struct PriorVariances {
   Eigen::Matrix<double, 9, 1> gyro_g_sensitivity = Eigen::Matrix<double, 9, 1>::Zero();  // G_g row-major [(rad/s)^2/(m/s^2)^2]
   double clock_offset = 0.0;  // receiver clock offset (tight coupling) [m^2]
   double clock_drift = 0.0;   // receiver clock drift [m^2/s^2]
+  double odometer_scale = 0.0;  // odometer scale factor (vehicle states) [-]
+  Eigen::Vector2d mounting = Eigen::Vector2d::Zero();  // mounting pitch, yaw [rad^2]
+};
+
+/// The noise the filter believes for the land-vehicle aids (filter.model.vehicle).
+struct AidingVariances {
+  double odometer = 0.0;                                  // speed [m^2/s^2]
+  Eigen::Vector2d nonholonomic = Eigen::Vector2d::Zero();  // lateral, vertical [m^2/s^2]
+  double zero_velocity = 0.0;                             // per axis [m^2/s^2]
+  double zero_angular_rate = 0.0;                         // per axis [rad^2/s^2] (+ the gyro noise, filter)
 };
 
 struct FilterBeliefs {
@@ -55,6 +68,7 @@ struct FilterBeliefs {
   Eigen::Vector3d gnss_velocity_var_ned = Eigen::Vector3d::Zero();  // R of a velocity fix, NED [m^2/s^2]
   bool fuse_velocity = false;  // the filter fuses velocity and the receiver reports it
   int measurement_dim = 3;     // 3 (position), 6 (position and velocity), 1 (tight coupling: one range or rate)
+  AidingVariances aiding;      // R of the land-vehicle aids
 };
 
 /// True when the filter fuses GNSS velocity: it asks for it (filter.use_velocity)

@@ -368,6 +368,10 @@ void check_covariance_scenario(const Scenario& s) {
     throw std::invalid_argument(
         "gnss.solution: least_squares is not available to the covariance analysis yet (its fixes carry "
         "per-satellite errors correlated over time); use method: monte_carlo");
+  if (s.filter.aiding.any())
+    throw std::invalid_argument(
+        "filter.aiding: land-vehicle aiding is not available to the covariance analysis yet; use method: "
+        "monte_carlo");
 }
 
 namespace {
@@ -455,6 +459,9 @@ CovarianceResult analyse(const Scenario& s, const sim::Truth& truth, const Covar
       case ErrorGroup::accel_cross_coupling: sensor(Lf.ma, kTruth.ma); break;
       case ErrorGroup::gyro_cross_coupling: sensor(Lf.mg, kTruth.mg); break;
       case ErrorGroup::gyro_g_sensitivity: sensor(Lf.gg, kTruth.gg); break;
+      case ErrorGroup::odometer_scale_factor:
+      case ErrorGroup::mounting:  // never recorded: the analysis refuses land-vehicle aiding (check_covariance_scenario)
+        throw std::logic_error("covariance analysis: no land-vehicle states");
     }
     // (without Gauss-Markov filter states, the bias rows still subtract the truth's Gauss-Markov part)
     if ((g.group == ErrorGroup::accel_bias && Lf.gma < 0) || (g.group == ErrorGroup::gyro_bias && Lf.gmg < 0)) {

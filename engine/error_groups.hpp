@@ -27,15 +27,19 @@ enum class ErrorGroup : int {
   accel_cross_coupling,
   gyro_cross_coupling,
   gyro_g_sensitivity,
+  odometer_scale_factor,  // land vehicle (StateLayout::veh)
+  mounting,               // land vehicle: mounting pitch and yaw, vehicle axes
 };
-inline constexpr int kErrorGroupCount = 10;
+inline constexpr int kErrorGroupCount = 12;
+/// ErrorGroupInfo::term of the land-vehicle groups (recorded when the layout has vehicle states).
+inline constexpr unsigned kVehicleGroupTerm = 1u << 8;
 
 /// What a group's numbers are, for unit parsing and axis names.
 enum class GroupQuantity { length, velocity, angle, acceleration, angular_rate, dimensionless, g_sensitivity };
 /// Its components: N/E/D (local level), x/y/z (body axes), the six
 /// off-diagonal elements xy..zy of a cross-coupling matrix, or the nine
 /// elements xx..zz of a matrix, row-major.
-enum class GroupAxes { ned, xyz, offdiagonal, matrix };
+enum class GroupAxes { ned, xyz, offdiagonal, matrix, odometer, pitch_yaw };
 
 struct ErrorGroupInfo {
   ErrorGroup group;
@@ -65,6 +69,9 @@ inline constexpr std::array<ErrorGroupInfo, kErrorGroupCount> kErrorGroups{{
      GroupAxes::offdiagonal, 6, nav::kCrossCouplingTerms},
     {ErrorGroup::gyro_g_sensitivity, "gyro_g_sensitivity", "rad*s/m", GroupQuantity::g_sensitivity, GroupAxes::matrix, 9,
      nav::kGSensitivityTerms},
+    {ErrorGroup::odometer_scale_factor, "odometer_scale_factor", "1", GroupQuantity::dimensionless,
+     GroupAxes::odometer, 1, kVehicleGroupTerm},
+    {ErrorGroup::mounting, "mounting", "rad", GroupQuantity::angle, GroupAxes::pitch_yaw, 2, kVehicleGroupTerm},
 }};
 
 constexpr const ErrorGroupInfo& info(ErrorGroup g) { return kErrorGroups[static_cast<std::size_t>(g)]; }
@@ -86,6 +93,8 @@ constexpr bool recorded(ErrorGroup g, const nav::StateLayout& L) {
       return L.ma >= 0;
     case nav::kGSensitivityTerms:
       return L.gg >= 0;
+    case kVehicleGroupTerm:
+      return L.veh >= 0;
     default:
       return true;
   }
@@ -102,6 +111,10 @@ constexpr std::array<std::string_view, 9> axis_labels(GroupAxes a) {
       return {"x", "y", "z", "", "", "", "", "", ""};
     case GroupAxes::offdiagonal:
       return {"xy", "xz", "yx", "yz", "zx", "zy", "", "", ""};
+    case GroupAxes::odometer:
+      return {"s", "", "", "", "", "", "", "", ""};
+    case GroupAxes::pitch_yaw:
+      return {"pitch", "yaw", "", "", "", "", "", "", ""};
     case GroupAxes::matrix:
       break;
   }

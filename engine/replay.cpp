@@ -25,6 +25,8 @@ using Eigen::Vector3d;
 RecordedData trial_data(const Scenario& s, const sim::Truth& truth, std::int64_t trial) {
   if (s.gnss.enabled && s.gnss.uses_satellites())
     throw std::invalid_argument("gnss.solution: least_squares cannot be exported yet (only gnss.solution: fix)");
+  if (s.filter.aiding.any())
+    throw std::invalid_argument("filter.aiding: land-vehicle aiding cannot be exported yet");
   const auto t = static_cast<std::uint64_t>(trial);
   // The trial's streams (engine/trial_impl.hpp, Trial's constructor), read in its order.
   sim::Rng rng_init(s.seed, t, sim::stream::initial_errors), rng_const(s.seed, t, sim::stream::imu_turn_on),

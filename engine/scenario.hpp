@@ -13,6 +13,8 @@
 #include "sim/gnss/gnss_model.hpp"
 #include "sim/imu/imu_model.hpp"
 #include "sim/trajectory/trajectory.hpp"
+#include "sim/vehicle/vehicle_model.hpp"
+#include "nav/aiding/stationarity.hpp"
 
 namespace navmc::engine {
 
@@ -42,6 +44,28 @@ inline nav::FilterOptions scenario_filter_options() {
   return o;
 }
 
+/// How the filter learns that the vehicle stands still (filter.aiding.stationary.detection).
+enum class StationaryDetection {
+  scenario,  // the truth's stationary periods (sim::stationary_intervals), updates at the aiding rate
+  imu,       // nav::StationarityDetector on the raw IMU, updates at the end of each stationary window
+};
+
+/// The land-vehicle aids the filter uses (filter.aiding, issue 20). The
+/// odometer and the non-holonomic constraint add the 3 vehicle states
+/// (odometer scale factor, mounting pitch and yaw; nav::StateLayout::veh).
+struct AidingSpec {
+  bool odometer = false;           // odometer speed, at vehicle.odometer.rate
+  bool nonholonomic = false;       // lateral and vertical vehicle velocity zero, at `rate`
+  bool zero_velocity = false;      // ZUPT while stationary
+  bool zero_angular_rate = false;  // ZARU while stationary
+  double rate_hz = 10.0;           // NHC, and ZUPT / ZARU with scenario detection [Hz]; divides the IMU rate
+  StationaryDetection detection = StationaryDetection::scenario;
+  nav::StationarityThresholds detector;  // detection: imu
+  bool any() const { return odometer || nonholonomic || zero_velocity || zero_angular_rate; }
+  bool vehicle_states() const { return odometer || nonholonomic; }
+  bool stationary_updates() const { return zero_velocity || zero_angular_rate; }
+};
+
 /// The filter of the scenario: structure plus the models it believes in
 /// (turned into the filter's configuration by engine/beliefs.hpp).
 struct FilterSpec {
@@ -51,6 +75,8 @@ struct FilterSpec {
   sim::ImuSpec model_imu;               // filter.model.imu (defaults to imu: matched)
   sim::GnssSpec model_gnss;             // filter.model.gnss (defaults to gnss)
   InitialErrorSpec model_initial;       // filter.model.initial_errors (defaults to initial_errors)
+  AidingSpec aiding;                    // filter.aiding: land-vehicle aids (none by default)
+  sim::VehicleSpec model_vehicle;       // filter.model.vehicle (defaults to vehicle: matched)
 };
 
 struct OutputSpec {
@@ -68,6 +94,7 @@ struct Scenario {
   sim::ImuSpec imu;
   sim::GnssSpec gnss;
   InitialErrorSpec initial_errors;
+  sim::VehicleSpec vehicle;    // the `vehicle:` block (land-vehicle aiding; absent: present = false)
   FilterSpec filter;
   OutputSpec output;
   std::vector<analysis::CheckSpec> checks;  // the `checks:` block (empty: none declared)
@@ -78,6 +105,8 @@ struct Scenario {
   std::int64_t imu_steps() const;             // IMU intervals in the run
   std::int64_t steps_per_output() const;      // IMU steps between statistics epochs
   std::int64_t steps_per_gnss() const;        // IMU steps between GNSS fixes
+  std::int64_t steps_per_aiding() const;      // IMU steps between NHC / ZUPT / ZARU epochs
+  std::int64_t steps_per_odometer() const;    // IMU steps between odometer outputs
 };
 
 /// What the truth of a scenario depends on (trajectory, IMU rate, duration) as

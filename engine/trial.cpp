@@ -30,7 +30,10 @@ nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& 
 }
 
 TrialContext::TrialContext(const Scenario& s, const sim::Truth& t)
-    : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)), sky(make_gnss_sky(s, t)) {}
+    : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)), sky(make_gnss_sky(s, t)),
+      stationary(s.filter.aiding.stationary_updates() && s.filter.aiding.detection == StationaryDetection::scenario
+                     ? sim::stationary_intervals(t)
+                     : std::vector<sim::StationaryInterval>{}) {}
 
 analysis::EnsembleLayout make_layout(const Scenario& s) {
   analysis::EnsembleLayout L;
@@ -55,6 +58,9 @@ analysis::EnsembleLayout make_layout(const Scenario& s) {
     L.nis_dof = states.clk >= 0 ? kTightNisDof : (fuses_velocity(s) ? 6 : 3);
     L.nis_capacity = static_cast<int>(steps / s.steps_per_gnss()) + 1;
   }
+  // Land-vehicle aids: accepted updates per aid and statistics interval.
+  if (s.filter.aiding.any())
+    for (const std::string_view a : kAidNames) L.events.emplace_back(a);
   L.validate();
   return L;
 }

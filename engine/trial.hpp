@@ -5,8 +5,11 @@
 // filter's variance), the NEES blocks and, at each GNSS update, the NIS.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
+#include <string_view>
+#include <vector>
 
 #include "analysis/metrics/ensemble.hpp"
 #include "engine/beliefs.hpp"
@@ -14,6 +17,7 @@
 #include "engine/scenario.hpp"
 #include "sim/random/rng.hpp"
 #include "sim/trajectory/truth.hpp"
+#include "sim/vehicle/vehicle_model.hpp"
 
 namespace navmc::engine {
 
@@ -30,7 +34,15 @@ struct TrialContext {
   FilterBeliefs beliefs;
   analysis::EnsembleLayout layout;
   GnssSky sky;  // the satellites each GNSS epoch sees (empty unless gnss.solution: least_squares)
+  std::vector<sim::StationaryInterval> stationary;  // the truth's stationary periods (ZUPT / ZARU, detection: scenario)
 };
+
+/// The land-vehicle aids, in the order of the per-aid update counts
+/// (TrialRecord::events, /aiding in the HDF5 file, the summary).
+enum class Aid : int { odometer, nonholonomic, zero_velocity, zero_angular_rate };
+inline constexpr int kAidCount = 4;
+inline constexpr std::array<std::string_view, kAidCount> kAidNames{"odometer", "nonholonomic", "zero_velocity",
+                                                                   "zero_angular_rate"};
 
 /// A trial's initial INS state: truth0 plus value + sigma n per NED axis
 /// (C_e_n0 at the true initial position), n from `rng` (the trial's

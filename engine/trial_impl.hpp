@@ -28,6 +28,9 @@
 #include "sim/gnss/satellite_receiver.hpp"
 #include "sim/imu/imu_model.hpp"
 #include "sim/random/rng.hpp"
+#include "sim/vehicle/vehicle_model.hpp"
+#include "nav/aiding/land_vehicle.hpp"
+#include "nav/aiding/stationarity.hpp"
 
 namespace navmc::engine::detail {
 
@@ -76,6 +79,15 @@ inline bool epoch_finite(const analysis::TrialRecord& rec, int k) {
   return true;
 }
 
+// Three normals in order x, y, z (a constructor's arguments have no order).
+inline Vector3d normal3(sim::Rng& rng) {
+  Vector3d n;
+  n.x() = rng.normal();
+  n.y() = rng.normal();
+  n.z() = rng.normal();
+  return n;
+}
+
 // One trial of an N-state filter, in the order of its steps.
 template <int N>
 class Trial {
@@ -85,16 +97,23 @@ class Trial {
   using Covariance = Eigen::Matrix<double, N, N>;
 
   Trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec)
-      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), rec_(rec),
+      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), stationary_(ctx.stationary),
+        rec_(rec),
         // Random streams of this trial: fixed by (seed, trial, stream) only.
         rng_init_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::initial_errors),
         rng_imu_const_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_turn_on),
         rng_imu_run_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_in_run),
         rng_gnss_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_noise),
         rng_sat_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_satellites),
+        rng_vehicle_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::vehicle),
+        rng_constraint_(rng_vehicle_.substream(sim::vehicle_sub::constraint)),
+        rng_stationary_(rng_vehicle_.substream(sim::vehicle_sub::stationary)),
         imu_(s_.imu, sim::draw_imu_errors(s_.imu, rng_imu_const_), 1.0 / s_.imu.rate_hz, rng_imu_run_),
         gnss_(s_.gnss, rng_gnss_),
         sat_rx_(s_.gnss, s_.filter.model_gnss.ranging, rng_sat_),
+        vehicle_(sim::draw_vehicle_errors(s_.vehicle, rng_vehicle_)),
+        odometer_(s_.vehicle.odometer, vehicle_.odometer_scale_factor, rng_vehicle_),
+        detector_(s_.filter.aiding.detector),
         filter_(make_filter()) {
     rec_.reset();
     rec_.trial = static_cast<int>(trial);
@@ -131,14 +150,30 @@ class Trial {
   void put_elements(ErrorGroup g, int epoch, const StateVector& eps, int block, int n);
 
   const Scenario& s_;
+  // The land-vehicle aids due at step k (after the GNSS update, before the
+  // statistics); `detected`: the IMU stationarity detector closed a
+  // stationary window with the last increment.
+  void aid_updates(std::int64_t k, int epoch, bool odometer_epoch, bool aiding_epoch, bool detected);
+  // The truth is stationary at t (detection: scenario), by a cursor over ctx.stationary.
+  bool truth_stationary(double t);
+  void count(Aid a, int epoch, const nav::UpdateResult& r) {
+    if (r.accepted) ++rec_.events(std::min<Eigen::Index>(epoch, rec_.events.rows() - 1), static_cast<int>(a));
+  }
+
   const sim::Truth& truth_;
   const FilterBeliefs& beliefs_;
   const GnssSky& sky_;
+  const std::vector<sim::StationaryInterval>& stationary_;
   analysis::TrialRecord& rec_;
   sim::Rng rng_init_, rng_imu_const_, rng_imu_run_, rng_gnss_, rng_sat_;
+  sim::Rng rng_vehicle_, rng_constraint_, rng_stationary_;
   sim::ImuSensor imu_;
   sim::GnssReceiver gnss_;
   sim::SatelliteFixReceiver sat_rx_;
+  sim::VehicleErrors vehicle_;
+  sim::Odometer odometer_;
+  nav::StationarityDetector detector_;
+  std::size_t stationary_cursor_ = 0;
   nav::SatelliteSet visible_;                                // this epoch's satellites (no heap per epoch)
   std::array<double, nav::kMaxSatellites> elevations_{};     // and their elevations [rad]
   nav::RangingVariances ranging_var_{};                      // the variances the filter believes (tight coupling)
@@ -157,6 +192,17 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
   int gnss_epoch_index = 0;  // j of the GNSS epoch at next_gnss (GnssSky order)
   // The next GNSS and statistics steps (counters: no integer division per IMU step).
   std::int64_t next_gnss = gnss_every, next_out = 0;
+  // Land-vehicle aids: the odometer at its rate, NHC (and ZUPT / ZARU with
+  // scenario detection) at the aiding rate, from the first interval on.
+  const AidingSpec& aid = s_.filter.aiding;
+  const std::int64_t odometer_every = aid.odometer ? s_.steps_per_odometer() : 0;
+  const std::int64_t aiding_every =
+      aid.nonholonomic || (aid.stationary_updates() && aid.detection == StationaryDetection::scenario)
+          ? s_.steps_per_aiding()
+          : 0;
+  const bool detect_imu = aid.stationary_updates() && aid.detection == StationaryDetection::imu;
+  std::int64_t next_odometer = odometer_every, next_aiding = aiding_every;
+  bool detected = false;  // the last increment closed a stationary window
   for (std::int64_t k = 0; k <= steps; ++k) {
     // Stop promptly on SIGINT even when statistics epochs are far apart
     // (every 256 IMU steps: well under a millisecond of work).
@@ -186,7 +232,20 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
         break;
       }
     }
-    // 2. Statistics epoch.
+    // 2. Land-vehicle aids at this step.
+    const bool odometer_epoch = odometer_every > 0 && k == next_odometer;
+    if (odometer_epoch) next_odometer += odometer_every;
+    const bool aiding_epoch = aiding_every > 0 && k == next_aiding;
+    if (aiding_epoch) next_aiding += aiding_every;
+    if (odometer_epoch || aiding_epoch || detected) {
+      aid_updates(k, epoch, odometer_epoch, aiding_epoch, detected);
+      detected = false;
+      if (!statistics_epoch && !filter_healthy(filter_)) {
+        rec_.mark_diverged(epoch);
+        break;
+      }
+    }
+    // 3. Statistics epoch.
     if (statistics_epoch) {
       if (stop && stop->load(std::memory_order_relaxed)) {
         rec_.mark_diverged(kTrialAborted);
@@ -199,8 +258,10 @@ void Trial<N>::run(const std::atomic<bool>* stop) {
       ++epoch;
     }
     if (k == steps) break;
-    // 3. Propagate over [t_k, t_k+1] with the corrupted increments.
-    filter_.propagate(imu_.measure(truth_.increment(k)), dt);
+    // 4. Propagate over [t_k, t_k+1] with the corrupted increments.
+    const nav::ImuIncrement measured = imu_.measure(truth_.increment(k));
+    if (detect_imu && detector_.add(measured, dt)) detected = detector_.stationary();
+    filter_.propagate(measured, dt);
   }
   rec_.rejected_updates = filter_.rejected_updates();
   rec_.saturated_samples = imu_.saturated_samples();
@@ -238,6 +299,51 @@ std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
   }
   const sim::GnssFix fix = gnss_.measure(t, truth_.state(k), w_ib_b);
   return fuse_gnss_fix<N>(filter_, beliefs_, fix.r_ea_e, fix.v_ea_e).nis;
+}
+
+template <int N>
+bool Trial<N>::truth_stationary(double t) {
+  // Steps only move forward: advance past intervals that ended before t.
+  while (stationary_cursor_ < stationary_.size() && stationary_[stationary_cursor_].end < t - 1e-9)
+    ++stationary_cursor_;
+  return stationary_cursor_ < stationary_.size() && stationary_[stationary_cursor_].start <= t + 1e-9;
+}
+
+// The aids of step k. What each passes the filter (sim/vehicle/vehicle_model.hpp):
+// the odometer and the NHC, the truth's wheel velocity in the trial's true
+// vehicle frame (its own mounting) with the odometer's errors or the slip
+// noise; ZUPT and ZARU, white noise around zero (an assertion: a false
+// stationary detection shows in the filter, it is not hidden by the truth).
+template <int N>
+void Trial<N>::aid_updates(std::int64_t k, int epoch, bool odometer_epoch, bool aiding_epoch, bool detected) {
+  const AidingSpec& aid = s_.filter.aiding;
+  const sim::VehicleSpec& veh = s_.vehicle;
+  const AidingVariances& R = beliefs_.aiding;
+  const auto uk = static_cast<std::size_t>(k);
+  const bool wheel = (odometer_epoch && aid.odometer) || (aiding_epoch && aid.nonholonomic);
+  Vector3d u_v = Vector3d::Zero();
+  if (wheel)
+    u_v = nav::wheel_velocity_v(truth_.state(k), truth_.w_ib_b[uk], veh.odometer.lever_arm_b, vehicle_.C_b_v);
+  if (odometer_epoch && aid.odometer) {
+    const double z = odometer_.measure(u_v.x(), 1.0 / veh.odometer.rate_hz);
+    count(Aid::odometer, epoch, filter_.update_odometer(z, R.odometer));
+  }
+  if (aiding_epoch && aid.nonholonomic) {
+    const Eigen::Vector2d z(u_v.y() + veh.lateral_noise * rng_constraint_.normal(),
+                            u_v.z() + veh.vertical_noise * rng_constraint_.normal());
+    count(Aid::nonholonomic, epoch, filter_.update_nonholonomic(z, R.nonholonomic.asDiagonal()));
+  }
+  const bool stationary =
+      aid.detection == StationaryDetection::imu ? detected : aiding_epoch && truth_stationary(truth_.time(k));
+  if (!stationary) return;
+  if (aid.zero_velocity) {
+    const Vector3d z = veh.zero_velocity_noise * normal3(rng_stationary_);
+    count(Aid::zero_velocity, epoch, filter_.update_zero_velocity(z, R.zero_velocity));
+  }
+  if (aid.zero_angular_rate) {
+    const Vector3d z = veh.zero_rate_noise * normal3(rng_stationary_);
+    count(Aid::zero_angular_rate, epoch, filter_.update_zero_angular_rate(z, R.zero_angular_rate));
+  }
 }
 
 template <int N>
@@ -320,6 +426,14 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   if (L.gg >= 0) {
     for (int j = 0; j < 9; ++j) eps(L.gg + j) = est.G_g(j / 3, j % 3) - te.G_g(j / 3, j % 3);
     put_elements(ErrorGroup::gyro_g_sensitivity, epoch, eps, L.gg, 9);
+  }
+  if (L.veh >= 0) {  // land vehicle: estimate minus truth, the mounting as -log(C_true C^T) (land_vehicle.hpp)
+    eps(L.veh) = filter_.odometer_scale_factor() - vehicle_.odometer_scale_factor;
+    const Vector3d m = -nav::log_so3(vehicle_.C_b_v * filter_.mounting_estimate().transpose());
+    eps(L.veh + 1) = m.y();
+    eps(L.veh + 2) = m.z();
+    put_elements(ErrorGroup::odometer_scale_factor, epoch, eps, L.veh, 1);
+    put_elements(ErrorGroup::mounting, epoch, eps, L.veh + 1, 2);
   }
   // NEES (frame-invariant; computed in ECEF): position, velocity, attitude, full.
   auto nees3 = [&](int block) {

@@ -18,6 +18,7 @@ std::size_t payload_doubles(const analysis::EnsembleLayout& L) {
   for (const auto& g : L.groups) n += 2 * K * static_cast<std::size_t>(g.dim);  // error + variance
   n += K * L.nees.size();
   n += 2 * static_cast<std::size_t>(L.nis_capacity);  // nis + nis_time
+  n += K * L.events.size();                           // event counts (int64, the size of a double)
   return n;
 }
 
@@ -28,6 +29,7 @@ void check_sizes(const analysis::TrialRecord& r, const analysis::EnsembleLayout&
     ok = r.error[g].rows() == L.epochs() && r.error[g].cols() == L.groups[g].dim &&
          r.variance[g].rows() == L.epochs() && r.variance[g].cols() == L.groups[g].dim;
   for (std::size_t b = 0; ok && b < L.nees.size(); ++b) ok = r.nees[b].size() == L.epochs();
+  ok = ok && r.events.rows() == L.epochs() && r.events.cols() == static_cast<Eigen::Index>(L.events.size());
   if (!ok) throw std::invalid_argument("encode_record: the record does not match the layout");
 }
 
@@ -41,6 +43,11 @@ struct Writer {
   void word(std::int64_t v) {
     std::memcpy(p, &v, sizeof v);
     p += sizeof v;
+  }
+  void ints(const std::int64_t* src, Eigen::Index n) {
+    const auto bytes = static_cast<std::size_t>(n) * sizeof(std::int64_t);
+    std::memcpy(p, src, bytes);
+    p += bytes;
   }
 };
 
@@ -56,6 +63,11 @@ struct Reader {
     std::memcpy(&v, p, sizeof v);
     p += sizeof v;
     return v;
+  }
+  void ints(std::int64_t* dst, Eigen::Index n) {
+    const auto bytes = static_cast<std::size_t>(n) * sizeof(std::int64_t);
+    std::memcpy(dst, p, bytes);
+    p += bytes;
   }
 };
 
@@ -82,6 +94,7 @@ void encode_record(const analysis::TrialRecord& rec, const analysis::EnsembleLay
   for (const auto& v : rec.nees) w.words(v.data(), v.size());
   w.words(rec.nis.data(), rec.nis.size());
   w.words(rec.nis_time.data(), rec.nis_time.size());
+  w.ints(rec.events.data(), rec.events.size());
 }
 
 void decode_record(const std::byte* in, const analysis::EnsembleLayout& layout, analysis::TrialRecord& rec) {
@@ -113,6 +126,7 @@ void decode_record(const std::byte* in, const analysis::EnsembleLayout& layout, 
   for (auto& v : rec.nees) r.words(v.data(), v.size());
   r.words(rec.nis.data(), rec.nis.size());
   r.words(rec.nis_time.data(), rec.nis_time.size());
+  r.ints(rec.events.data(), rec.events.size());
 }
 
 }  // namespace navmc::mpi

@@ -15,6 +15,8 @@ add_library(navmc_nav_models
   gnss/geometry.cpp
   gnss/ranging.cpp
   gnss/least_squares.cpp
+  # land-vehicle aiding: IMU stationarity detector (issue 20)
+  aiding/stationarity.cpp
 )
 target_include_directories(navmc_nav_models PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -44,4 +46,5 @@ install(TARGETS navmc_nav navmc_nav_models EXPORT navmcTargets
 install(FILES core/constants.hpp core/cpu.hpp core/earth.hpp core/rotation.hpp DESTINATION include/navmc/nav/core)
 install(FILES ins/mechanization.hpp ins/error_state.hpp ins/error_model.hpp DESTINATION include/navmc/nav/ins)
 install(FILES gnss/loosely_coupled.hpp gnss/tightly_coupled.hpp gnss/satellite.hpp gnss/geometry.hpp gnss/ranging.hpp gnss/least_squares.hpp DESTINATION include/navmc/nav/gnss)
+install(FILES aiding/land_vehicle.hpp aiding/stationarity.hpp DESTINATION include/navmc/nav/aiding)
 install(FILES filter/ins_gnss_filter.hpp filter/kalman.hpp DESTINATION include/navmc/nav/filter)

@@ -21,6 +21,8 @@ add_library(navmc_sim
   gnss/visibility.cpp
   gnss/ranging_errors.cpp
   gnss/satellite_receiver.cpp
+  # vehicle/: the land vehicle (issue 20): mounting, odometer, stationary periods
+  vehicle/vehicle_model.cpp
 )
 add_library(navmc::sim ALIAS navmc_sim)
 target_include_directories(navmc_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -30,6 +30,7 @@ navmc_test(test_sensors
   LIBS navmc::sim navmc::analysis OpenMP::OpenMP_CXX)
 # GNSS satellites (issue 19): constellation, visibility, DOP; ranging errors and the least-squares fix.
 navmc_test(test_gnss_sky SOURCES sim/test_constellation.cpp nav/test_gnss_geometry.cpp LIBS navmc::sim)
+navmc_test(test_vehicle SOURCES sim/test_vehicle.cpp nav/test_stationarity.cpp LIBS navmc::sim)
 navmc_test(test_gnss_ranging SOURCES sim/test_ranging_errors.cpp nav/test_least_squares.cpp LIBS navmc::sim)
 # Truth generator: physics tests.
 navmc_test(test_trajectory SOURCES sim/test_trajectory.cpp sim/test_trajectory_roundtrip.cpp sim/test_trajectory_profile.cpp
@@ -48,7 +49,8 @@ navmc_test(test_allan_fit SOURCES analysis/test_allan_fit.cpp LIBS navmc::cli)
 navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cpp LIBS navmc::analysis)
 
 # ---- engine/: beliefs, trials, the ensemble against theory
-navmc_test(test_engine SOURCES engine/test_beliefs.cpp engine/test_engine.cpp engine/test_satellites.cpp LIBS navmc::cli)
+navmc_test(test_engine SOURCES engine/test_beliefs.cpp engine/test_engine.cpp engine/test_satellites.cpp
+  engine/test_land_vehicle.cpp LIBS navmc::cli)
 # The covariance analysis against a matched filter, closed forms and Monte Carlo.
 navmc_test(test_covariance SOURCES engine/test_covariance.cpp LIBS navmc::cli)
 

@@ -129,6 +129,16 @@ void write_run(Group& root, const EnsembleAccumulator& acc, const RunSummary& su
     nis_time.set_attr("units", "s");
   }
 
+  // Counted events per statistics interval (the land-vehicle aids).
+  if (!layout.events.empty()) {
+    Group ev = root.require_group("events");
+    const RowMatrixXi64& c = acc.events();
+    Dataset d = ev.write_int64("counts", c.data(),
+                               {static_cast<std::size_t>(c.rows()), static_cast<std::size_t>(c.cols())});
+    d.set_attr("columns", layout.events);
+    d.set_attr("trials", static_cast<std::int64_t>(acc.trials()));
+  }
+
   // Summary scalars.
   Group s = root.require_group("summary");
   write_summary(s, summary);

@@ -29,6 +29,11 @@
 //   gnss/dop             (M x 5) GDOP, PDOP, HDOP, VDOP, TDOP (attribute columns); NaN below 4
 //   gnss/satellite_ids   (S) int64 every satellite of the constellation
 //   gnss/azimuth, gnss/elevation (M x S) [rad] at the true antenna, NaN where not visible
+//   events/counts        (K x E) int64, only when the layout counts events (the
+//                        land-vehicle aids: odometer, nonholonomic, zero_velocity,
+//                        zero_angular_rate): accepted updates in the interval up to
+//                        each epoch, summed over the trials in the statistics;
+//                        attributes columns (str array), trials (int64)
 //   trials/<q>           (N x K x m) per-trial errors, chunked + deflate (TrialWriter)
 //   trials/trial         (N) int64 trial index of each row; trials/status (N) int64 0 ok, 1 diverged
 #pragma once

@@ -70,6 +70,7 @@ void TrialRecord::resize(const EnsembleLayout& layout) {
   for (Eigen::VectorXd& v : nees) v.resize(K);
   nis.resize(layout.nis_capacity);
   nis_time.resize(layout.nis_capacity);
+  events.resize(K, static_cast<Eigen::Index>(layout.events.size()));
   reset();
 }
 
@@ -84,6 +85,7 @@ void TrialRecord::reset() {
   diverged_epoch = -1;
   rejected_updates = 0;
   saturated_samples = 0;
+  events.setZero();
 }
 
 void TrialRecord::add_nis(double time, double value) {
@@ -129,6 +131,7 @@ EnsembleAccumulator::EnsembleAccumulator(EnsembleLayout layout) : layout_(std::m
   nis_.n = Eigen::VectorXi::Zero(layout_.nis_capacity);
   nis_.mean = Eigen::VectorXd::Zero(layout_.nis_capacity);
   nis_time_ = Eigen::VectorXd::Constant(layout_.nis_capacity, nan);
+  events_ = RowMatrixXi64::Zero(K, static_cast<Eigen::Index>(layout_.events.size()));
 }
 
 void EnsembleAccumulator::check_record(const TrialRecord& r) const {
@@ -148,6 +151,8 @@ void EnsembleAccumulator::check_record(const TrialRecord& r) const {
   require(r.nis.size() == layout_.nis_capacity && r.nis_time.size() == layout_.nis_capacity &&
               r.nis_count >= 0 && r.nis_count <= layout_.nis_capacity,
           who + "NIS storage does not match nis_capacity");
+  require(r.events.rows() == K && r.events.cols() == static_cast<Eigen::Index>(layout_.events.size()),
+          who + "event counts are not K x events");
 }
 
 void EnsembleAccumulator::add(const TrialRecord& r) {
@@ -175,6 +180,7 @@ void EnsembleAccumulator::add(const TrialRecord& r) {
   ++trials_;
   rejected_updates_ += r.rejected_updates;
   saturated_samples_ += r.saturated_samples;
+  events_ += r.events;
 
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     GroupSums& s = groups_[g];
@@ -337,6 +343,8 @@ RunSummary summarize(const EnsembleAccumulator& acc) {
   s.diverged_trials = static_cast<int>(acc.diverged().size());
   s.rejected_updates = acc.rejected_updates();
   s.saturated_samples = acc.saturated_samples();
+  for (std::size_t e = 0; e < acc.layout().events.size(); ++e)
+    s.events.emplace_back(acc.layout().events[e], acc.events().col(static_cast<Eigen::Index>(e)).sum());
 
   const int g = layout.group_index(layout.position_group);
   if (g >= 0 && layout.epochs() > 0) {

@@ -54,6 +54,10 @@ struct EnsembleLayout {
   int nis_capacity = 0;              ///< max NIS values (GNSS update epochs) per trial
   std::string position_group = "position_ned";  ///< group (N, E, D) for horizontal/vertical/CEP
   double confidence = 0.95;          ///< two-sided probability of the NEES/NIS bounds
+  /// Counted events (e.g. the accepted updates of each aiding source), per
+  /// statistics interval: a trial counts event e between epochs k-1 and k in
+  /// events(k, e) (epoch 0: at or before t_0). Empty: none.
+  std::vector<std::string> events;
 
   [[nodiscard]] int epochs() const { return static_cast<int>(time.size()); }
   /// Index of a group / NEES block by name, -1 if absent.
@@ -83,6 +87,7 @@ struct TrialRecord {
   int diverged_epoch = -1;             ///< first epoch at which the trial was declared diverged
   std::int64_t rejected_updates = 0;   ///< measurement updates rejected by the gate
   std::int64_t saturated_samples = 0;  ///< IMU samples clipped at the sensor range
+  RowMatrixXi64 events;                ///< K x layout.events.size(): events per statistics interval
 
   TrialRecord() = default;
   explicit TrialRecord(const EnsembleLayout& layout) { resize(layout); }
@@ -127,6 +132,8 @@ class EnsembleAccumulator {
   [[nodiscard]] const std::vector<Divergence>& diverged() const { return diverged_; }
   [[nodiscard]] std::int64_t rejected_updates() const { return rejected_updates_; }
   [[nodiscard]] std::int64_t saturated_samples() const { return saturated_samples_; }
+  /// Events per statistics interval summed over the trials in the statistics (K x E).
+  [[nodiscard]] const RowMatrixXi64& events() const { return events_; }
 
   // Per group g, K x m; an element with no sample is NaN (std needs two).
   [[nodiscard]] RowMatrixXd mean(int g) const;   ///< mean error over trials
@@ -182,6 +189,7 @@ class EnsembleAccumulator {
   std::vector<Divergence> diverged_;
   std::int64_t rejected_updates_ = 0;
   std::int64_t saturated_samples_ = 0;
+  RowMatrixXi64 events_;
   std::vector<GroupSums> groups_;
   std::vector<MeanSums> nees_;
   MeanSums nis_;
@@ -208,6 +216,7 @@ struct RunSummary {
   double nis_inside_share = std::numeric_limits<double>::quiet_NaN();  ///< of the per-epoch average NIS
   std::int64_t rejected_updates = 0;
   std::int64_t saturated_samples = 0;
+  std::vector<std::pair<std::string, std::int64_t>> events;  ///< per event name: total over trials and epochs
   double run_time = std::numeric_limits<double>::quiet_NaN();           ///< [s] filled by the caller
   double trials_per_second = std::numeric_limits<double>::quiet_NaN();  ///< filled by the caller
 };

@@ -139,6 +139,62 @@ def shade_outages(ax, outages, tscale):
                    label="GNSS outage" if i == 0 else None)
 
 
+AID_COLORS = {"odometer": "tab:purple", "nonholonomic": "tab:olive", "zero_velocity": "tab:cyan",
+              "zero_angular_rate": "tab:pink"}
+
+
+def aid_spans(g, t_raw):
+    """{aid: [(start, end), ...]} where each land-vehicle aid updated (events/counts:
+    the updates in the interval up to each epoch, summed over trials); {} without them."""
+    if "events" not in g or "counts" not in g["events"]:
+        return {}
+    d = g["events"]["counts"]
+    counts = np.asarray(d[...], dtype=float).reshape(t_raw.size, -1)
+    names = attr_list(d, "columns") or [f"event {i}" for i in range(counts.shape[1])]
+    spans = {}
+    for i, name in enumerate(names):
+        active = counts[:, i] > 0
+        if not active.any():
+            continue
+        # Epoch k counts the interval (t[k-1], t[k]]: shift the spans back one epoch.
+        s = _low_satellite_spans(t_raw, active)
+        step = float(np.median(np.diff(t_raw))) if t_raw.size > 1 else 0.0
+        spans[name] = [(max(a - step, t_raw[0]), b - step) for a, b in s]
+    return spans
+
+
+def shade_aids(ax, spans, tscale):
+    """A thin band per aid along the bottom of the axes where it was active."""
+    for i, (name, ss) in enumerate(spans.items()):
+        for j, (a, b) in enumerate(ss):
+            ax.axvspan(a / tscale, b / tscale, ymin=0.03 * i, ymax=0.03 * (i + 1),
+                       color=AID_COLORS.get(name, "0.5"), alpha=0.8, lw=0, zorder=0,
+                       label=f"{name} updates" if j == 0 else None)
+
+
+def plot_aiding(g, t_raw, outdir, title, written, prefix=""):
+    """aiding.png: updates per second and trial of each land-vehicle aid."""
+    d = g["events"]["counts"]
+    counts = np.asarray(d[...], dtype=float).reshape(t_raw.size, -1)
+    names = attr_list(d, "columns") or [f"event {i}" for i in range(counts.shape[1])]
+    trials = max(int(np.asarray(d.attrs.get("trials", 1))), 1)
+    t, tlabel, tscale = time_axis(t_raw)
+    step = float(np.median(np.diff(t_raw))) if t_raw.size > 1 else 1.0
+    fig, ax = plt.subplots(1, 1, figsize=(9, 3.6))
+    outages = np.asarray(g["outages"][...], dtype=float).reshape(-1, 2) if "outages" in g else []
+    shade_outages(ax, outages, tscale)
+    for i, name in enumerate(names):
+        ax.step(t, counts[:, i] / trials / step, where="pre", color=AID_COLORS.get(name, None), lw=1.2,
+                label=name)
+    ax.set_ylabel("accepted updates [1/s per trial]")
+    ax.set_xlabel(tlabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8, ncol=3, framealpha=0.85)
+    fig.suptitle(f"{title}: land-vehicle aiding ({trials} trials)")
+    fig.tight_layout()
+    save(fig, os.path.join(outdir, f"{prefix}aiding.png"), written)
+
+
 def save(fig, path, written):
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
@@ -152,6 +208,7 @@ def plot_run(g, outdir, title, written, max_trials=5, prefix=""):
     t, tlabel, tscale = time_axis(t_raw)
     trials_in_stats = int(np.asarray(g.attrs.get("trials", 0)))
     outages = np.asarray(g["outages"][...], dtype=float).reshape(-1, 2) if "outages" in g else []
+    aids = aid_spans(g, t_raw)
 
     for q in sorted(g["errors"].keys()):
         eg = g["errors"][q]
@@ -182,6 +239,7 @@ def plot_run(g, outdir, title, written, max_trials=5, prefix=""):
         for j in range(dim):
             ax = axes[j, 0]
             shade_outages(ax, outages, tscale)
+            shade_aids(ax, aids, tscale)
             if sigma is not None:
                 s = sigma[:, j] * factor
                 ax.fill_between(t, -3 * s, 3 * s, color="tab:blue", alpha=0.12, lw=0,
@@ -235,6 +293,8 @@ def plot_run(g, outdir, title, written, max_trials=5, prefix=""):
 
     if "gnss" in g and isinstance(g["gnss"], h5py.Group):
         plot_gnss(g["gnss"], outdir, title, written, prefix)
+    if "events" in g and "counts" in g["events"]:
+        plot_aiding(g, t_raw, outdir, title, written, prefix)
 
 
 def plot_consistency(ax, t, values, ds, label, marker=False):

@@ -1,12 +1,17 @@
 // The words of the filter's enumerated keys (filter.architecture, .states,
-// .discretization, .gravity_gradient, .bias_model, .consider): one table per key, read by
-// the loader (scenario.cpp), printed by `navmc check` (effective.cpp) and
-// quoted by the lint and the checks, so a word is spelled in one place.
+// .discretization, .gravity_gradient, .bias_model, .consider, .integration,
+// .aiding.stationary.detection): one table per key, read by the loader
+// (scenario.cpp, vehicle_config.cpp, through choose()), printed by `navmc
+// check` (effective.cpp) and quoted by the lint and the checks, so a word is
+// spelled in one place.
 #pragma once
 
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "app/config/node.hpp"
+#include "engine/scenario.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 
 namespace navmc::app::words {
@@ -36,6 +41,8 @@ inline constexpr Word<nav::BiasModel> kBiasModel[] = {{nav::BiasModel::random_wa
                                                       {nav::BiasModel::gauss_markov, "gauss_markov"}};
 inline constexpr Word<nav::Integration> kIntegration[] = {{nav::Integration::loosely_coupled, "loosely_coupled"},
                                                           {nav::Integration::tightly_coupled, "tightly_coupled"}};
+inline constexpr Word<engine::StationaryDetection> kStationaryDetection[] = {
+    {engine::StationaryDetection::scenario, "scenario"}, {engine::StationaryDetection::imu, "imu"}};
 
 /// The word of a value (every value of the enums above has one).
 template <class E, std::size_t K>
@@ -50,6 +57,19 @@ inline std::string_view text_of(nav::Discretization v) { return text_of(v, kDisc
 inline std::string_view text_of(nav::GravityGradient v) { return text_of(v, kGravityGradient); }
 inline std::string_view text_of(nav::BiasModel v) { return text_of(v, kBiasModel); }
 inline std::string_view text_of(nav::Integration v) { return text_of(v, kIntegration); }
+inline std::string_view text_of(engine::StationaryDetection v) { return text_of(v, kStationaryDetection); }
+
+/// The value of an enumerated key from its table of words; any other word is
+/// a ConfigError that lists the choices.
+template <class E, std::size_t K>
+E choose(const Node& n, const Word<E> (&table)[K]) {
+  std::vector<std::string_view> texts;
+  for (const Word<E>& w : table) texts.push_back(w.text);
+  const std::string s = n.choice(texts);
+  for (const Word<E>& w : table)
+    if (s == w.text) return w.value;
+  return table[0].value;  // not reached: choice() accepts only the words of the table
+}
 /// A consider list as YAML: "[scale_factors, cross_couplings]", "[]" when empty.
 inline std::string consider_text(unsigned terms) {
   std::string out = "[";

@@ -7,21 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "app/config/terms.hpp"
 #include "app/config/units.hpp"
 
 namespace navmc::app {
 
 namespace fs = std::filesystem;
 
-namespace {
+// --- shared readers (terms.hpp) ---
 
-using Eigen::Matrix3d;
-using Eigen::Vector3d;
-
-constexpr double kMaxImuRateHz = 2000.0;
-
-// A scalar quantity whose unit may have any of `allowed` dimensions; a plain
-// number is SI of the first. *which = index of the matched dimension.
 double quantity_any(const Node& n, const std::vector<Dim>& allowed, int* which) {
   if (!n.is_scalar()) n.fail("expected a value in " + si_unit(allowed.front()) + " (or with a unit)");
   Quantity q;
@@ -55,6 +49,41 @@ double quantity_any(const Node& n, const std::vector<Dim>& allowed, int* which) 
   n.fail(msg);
 }
 
+double nonneg_scalar(const Node& n, const Dim& d) {
+  const double v = n.quantity(d);
+  if (!(v >= 0.0)) n.fail("must be >= 0");
+  return v;
+}
+
+Eigen::Vector3d nonneg_vector(const Node& n, const Dim& d, const char* what) {
+  const Eigen::Vector3d v = n.vector3(d);
+  if (!((v.array() >= 0.0).all())) n.fail(std::string(what) + " must be >= 0");
+  return v;
+}
+
+sim::VectorTerm vector_term(const Node& n, const Dim& d) {
+  n.expect_map();
+  n.check_keys({"sigma", "value"});
+  sim::VectorTerm t;
+  if (auto s = n.get("sigma")) t.sigma = nonneg_vector(*s, d, "sigma");
+  if (auto v = n.get("value")) t.value = v->vector3(d);
+  return t;
+}
+
+void scalar_term(const Node& n, const Dim& d, double& value, double& sigma) {
+  n.expect_map();
+  n.check_keys({"sigma", "value"});
+  if (auto v = n.get("value")) value = v->quantity(d);
+  if (auto v = n.get("sigma")) sigma = nonneg_scalar(*v, d);
+}
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+constexpr double kMaxImuRateHz = 2000.0;
+
 // Vector / matrix readers with a per-element reader.
 template <class Elem>
 Vector3d vector3_with(const Node& n, Elem elem) {
@@ -87,22 +116,6 @@ void require_nonneg(const Node& n, const Vector3d& v, const char* what) {
 }
 void require_nonneg(const Node& n, const Matrix3d& m, const char* what) {
   if (!((m.array() >= 0.0).all())) n.fail(std::string(what) + " must be >= 0");
-}
-
-Vector3d nonneg_vector(const Node& n, const Dim& d, const char* what) {
-  const Vector3d v = n.vector3(d);
-  require_nonneg(n, v, what);
-  return v;
-}
-
-// {sigma: v3, value: v3}
-sim::VectorTerm vector_term(const Node& n, const Dim& d) {
-  n.expect_map();
-  n.check_keys({"sigma", "value"});
-  sim::VectorTerm t;
-  if (auto s = n.get("sigma")) t.sigma = nonneg_vector(*s, d, "sigma");
-  if (auto v = n.get("value")) t.value = v->vector3(d);
-  return t;
 }
 
 // {sigma: scalar | m3, value: m3}; `off_diagonal` for cross-coupling (zero diagonal).
@@ -231,12 +244,6 @@ namespace {
 constexpr Dim kPhasePsd{4, -2, 0};      // S_cphi [m^2/s]
 constexpr Dim kFrequencyPsd{4, -6, 0};  // S_cf [m^2/s^3]
 
-double nonneg_scalar(const Node& n, const Dim& d) {
-  const double v = n.quantity(d);
-  if (!(v >= 0.0)) n.fail("must be >= 0");
-  return v;
-}
-
 // The satellite keys of gnss: (solution least_squares): constellation,
 // visibility and the per-satellite ranging errors.
 void parse_satellites(const Node& gnss, const std::string& scenario_dir, sim::GnssSpec& s) {
@@ -297,14 +304,8 @@ void parse_satellites(const Node& gnss, const std::string& scenario_dir, sim::Gn
   if (auto c = gnss.get("receiver_clock")) {
     c->expect_map();
     c->check_keys({"offset", "drift", "phase_psd", "frequency_psd"});
-    auto term = [](const Node& n, const Dim& d, double& value, double& sigma) {
-      n.expect_map();
-      n.check_keys({"sigma", "value"});
-      if (auto v = n.get("value")) value = v->quantity(d);
-      if (auto v = n.get("sigma")) sigma = nonneg_scalar(*v, d);
-    };
-    if (auto o = c->get("offset")) term(*o, dims::length, r.clock.offset, r.clock.offset_sigma);
-    if (auto d = c->get("drift")) term(*d, dims::velocity, r.clock.drift, r.clock.drift_sigma);
+    if (auto o = c->get("offset")) scalar_term(*o, dims::length, r.clock.offset, r.clock.offset_sigma);
+    if (auto d = c->get("drift")) scalar_term(*d, dims::velocity, r.clock.drift, r.clock.drift_sigma);
     if (auto p = c->get("phase_psd")) r.clock.phase_psd = nonneg_scalar(*p, kPhasePsd);
     if (auto f = c->get("frequency_psd")) r.clock.frequency_psd = nonneg_scalar(*f, kFrequencyPsd);
   }

@@ -1,6 +1,8 @@
-// Loosely coupled INS/GNSS error-state Kalman filter, closed or open loop,
-// with 15, 21, 33 or 42 estimated states, optional Gauss-Markov bias states
-// and optional Schmidt consider states (EQUATIONS.md "Integration
+// INS/GNSS error-state Kalman filter, loosely or tightly coupled, closed or
+// open loop, with 15, 21, 33 or 42 estimated states, optional Gauss-Markov
+// bias states, receiver clock states (tight coupling), land-vehicle states
+// and aids (odometer, NHC, ZUPT, ZARU: nav/aiding/land_vehicle.hpp), and
+// optional Schmidt consider states (EQUATIONS.md "Integration
 // architectures", seed (16)-(29)).
 //
 // * State and sign conventions: nav/ins/error_state.hpp (errors "estimated
@@ -36,6 +38,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 
 #include "nav/filter/kalman.hpp"
 #include "nav/gnss/least_squares.hpp"
@@ -70,12 +73,13 @@ struct FilterOptions {
   GravityGradient gravity_gradient = GravityGradient::full;     // F23 model
   int covariance_interval = 1;  // propagate P every k IMU steps, F averaged over the block [-] (>= 1)
   Integration integration = Integration::loosely_coupled;       // tightly_coupled: + 2 clock states
+  bool vehicle_states = false;  // + 3 land-vehicle states (odometer scale factor, mounting pitch and yaw)
 };
 
 /// The error-state layout of these options; its size must be the N of InsGnssFilter<N>.
 inline StateLayout state_layout(const FilterOptions& o) {
   return state_layout(o.states, o.bias_model == BiasModel::gauss_markov, o.consider,
-                      o.integration == Integration::tightly_coupled);
+                      o.integration == Integration::tightly_coupled, o.vehicle_states);
 }
 
 /// The filter's configuration: its numerical choices and its beliefs. SI.
@@ -83,11 +87,19 @@ struct FilterConfig : FilterOptions {
   ImuNoiseModel imu;            // noise and sensor-error dynamics the filter believes
   Vector3d lever_arm_b = Vector3d::Zero();  // l_ba_b, IMU to GNSS antenna in body axes [m]
   double gate_threshold = 0.0;  // NIS threshold, 0 = off; the caller computes it from a chi-square quantile [-]
+  // NIS thresholds of the land-vehicle aids by measurement dimension (index
+  // 1: odometer, 2: NHC, 3: ZUPT / ZARU; 0 = off) [-]
+  std::array<double, 4> aiding_gate_threshold{};
   // Tight coupling: the receiver clock model (Groves 14.2.7) and its initial estimate.
   double clock_phase_psd = 0.0;      // S_cphi, white noise on the offset [m^2/s]
   double clock_frequency_psd = 0.0;  // S_cf, white noise on the drift [m^2/s^3]
   double clock_offset = 0.0;         // initial estimate of the offset [m]
   double clock_drift = 0.0;          // initial estimate of the drift [m/s]
+  // Land vehicle (vehicle_states, nav/aiding/land_vehicle.hpp): the wheel
+  // point and the initial estimates of the vehicle states.
+  Vector3d odometer_lever_arm_b = Vector3d::Zero();  // l_bw_b, IMU to the wheel's contact point, body axes [m]
+  Matrix3d C_b_v = Matrix3d::Identity();             // initial mounting estimate, body to vehicle
+  double odometer_scale_factor = 0.0;                // initial odometer scale-factor estimate [-]
 };
 
 /// Result of a GNSS update; the first `dim` entries of innovation and the
@@ -150,6 +162,26 @@ class InsGnssFilter {
   double clock_offset() const { return layout_.clk >= 0 ? clock_offset_ - x_(layout_.clk) : 0.0; }
   double clock_drift() const { return layout_.clk >= 0 ? clock_drift_ - x_(layout_.clk + 1) : 0.0; }
 
+  /// Land vehicle (layout().veh >= 0 for the odometer and the NHC;
+  /// nav/aiding/land_vehicle.hpp). Odometer speed [m/s] at the wheel point,
+  /// with variance var [m^2/s^2].
+  UpdateResult update_odometer(double speed, double var);
+  /// Non-holonomic constraint: the wheel point's lateral and vertical
+  /// velocity in vehicle axes is z [m/s] (zero for a real vehicle), with covariance R.
+  UpdateResult update_nonholonomic(const Eigen::Vector2d& z, const Eigen::Matrix2d& R);
+  /// ZUPT: the IMU's velocity is z_v [m/s, ECEF] (zero at rest), variance var per axis.
+  /// Needs no vehicle states.
+  UpdateResult update_zero_velocity(const Vector3d& z_v, double var);
+  /// ZARU: the Earth-referenced rate of the last IMU interval is z_w [rad/s]
+  /// (zero at rest), variance var per axis; the filter adds the gyro white
+  /// noise it believes over that interval (S_g / dt). Needs no vehicle states.
+  UpdateResult update_zero_angular_rate(const Vector3d& z_w, double var);
+  /// The vehicle-state estimates (applied plus, in open loop, the residual of x).
+  double odometer_scale_factor() const {
+    return layout_.veh >= 0 ? odometer_scale_factor_ + x_(layout_.veh) : odometer_scale_factor_;
+  }
+  Matrix3d mounting_estimate() const;  // C^_b_v
+
   /// The mechanized INS state (corrected after each update in closed loop).
   const NavState& ins() const { return ins_; }
   /// Best estimate: the INS in closed loop; the INS minus the estimated error in open loop.
@@ -178,7 +210,7 @@ class InsGnssFilter {
  private:
   template <int M>
   UpdateResult apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
-                            const Eigen::Matrix<double, M, M>& R, bool feedback = true);
+                            const Eigen::Matrix<double, M, M>& R, bool feedback = true, double gate = -1.0);
   void feed_back();
   void refresh_sensor_correction();
   void propagate_clock(double T, StateVector* x);
@@ -201,6 +233,9 @@ class InsGnssFilter {
   double clock_offset_ = 0.0;  // applied receiver clock estimate: offset [m]
   double clock_drift_ = 0.0;   // and drift [m/s] (tight coupling)
   int steps_since_orthonormal_ = 0;  // mechanization steps since the last DCM orthonormalization
+  double last_dt_ = 0.0;             // the last IMU interval [s] (ZARU noise)
+  Matrix3d C_b_v_ = Matrix3d::Identity();  // applied mounting estimate (land vehicle)
+  double odometer_scale_factor_ = 0.0;     // applied odometer scale-factor estimate
 };
 
 #define NAVMC_FILTER_EXTERN(N) extern template class InsGnssFilter<N>;

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "nav/aiding/land_vehicle.hpp"
+#include "nav/core/rotation.hpp"
 #include "nav/gnss/loosely_coupled.hpp"
 #include "nav/gnss/tightly_coupled.hpp"
 
@@ -34,7 +36,8 @@ template <int N>
 InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
                                 const ImuErrorEstimate& initial_sensor_estimate)
     : config_(config), layout_(state_layout(config)), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate),
-      clock_offset_(config.clock_offset), clock_drift_(config.clock_drift) {
+      clock_offset_(config.clock_offset), clock_drift_(config.clock_drift), C_b_v_(config.C_b_v),
+      odometer_scale_factor_(config.odometer_scale_factor) {
   if (layout_.size != N)
     throw std::invalid_argument("FilterConfig: its states, bias model and consider list make " +
                                 std::to_string(layout_.size) + " states but the filter has " + std::to_string(N));
@@ -51,6 +54,12 @@ InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& init
     throw std::invalid_argument("FilterConfig: the clock PSDs must be >= 0 and the clock estimate finite");
   if (!(config.gate_threshold >= 0.0)) throw std::invalid_argument("FilterConfig.gate_threshold must be >= 0");
   if (!config.lever_arm_b.allFinite()) throw std::invalid_argument("FilterConfig.lever_arm_b must be finite");
+  if (layout_.veh >= 0 && layout_.clk >= 0)
+    throw std::invalid_argument("FilterConfig: land-vehicle states with tight coupling are not offered");
+  if (!config.odometer_lever_arm_b.allFinite() || !std::isfinite(config.odometer_scale_factor) ||
+      !config.C_b_v.allFinite() || !(config.C_b_v.transpose() * config.C_b_v).isIdentity(1e-9))
+    throw std::invalid_argument(
+        "FilterConfig: the odometer lever arm and scale factor must be finite and C_b_v a rotation");
   validate(config.imu);
   if (!detail::finite_state(initial_ins)) throw std::invalid_argument("InsGnssFilter: initial INS state is not finite");
   if (!P0.allFinite() || !detail::symmetric(P0, 1e-12))
@@ -76,6 +85,7 @@ void InsGnssFilter<N>::propagate(const ImuIncrement& measured, double dt) {
   const bool orthonormalize = ++steps_since_orthonormal_ >= kOrthonormalizeInterval;
   if (orthonormalize) steps_since_orthonormal_ = 0;
   ins_ = mechanize(ins_, c, dt, orthonormalize);
+  last_dt_ = dt;
   const double inv_dt = 1.0 / dt;
   w_ib_b_ = c.dtheta_ib_b * inv_dt;
   f_ib_b_ = c.dv_ib_b * inv_dt;
@@ -146,12 +156,13 @@ void InsGnssFilter<N>::propagate_clock(double T, StateVector* x) {
 template <int N>
 template <int M>
 UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
-                                            const Eigen::Matrix<double, M, M>& R, bool feedback) {
+                                            const Eigen::Matrix<double, M, M>& R, bool feedback, double gate) {
   KalmanUpdateResult<N, M> k;
+  const double threshold = gate >= 0.0 ? gate : config_.gate_threshold;
   if constexpr (M == 1) {
-    k = scalar_joseph_update<N>(x_, P_, z(0), H, R(0, 0), config_.gate_threshold, layout_.estimated);
+    k = scalar_joseph_update<N>(x_, P_, z(0), H, R(0, 0), threshold, layout_.estimated);
   } else {
-    k = joseph_update<N, M>(x_, P_, z, H, R, config_.gate_threshold, layout_.estimated);
+    k = joseph_update<N, M>(x_, P_, z, H, R, threshold, layout_.estimated);
   }
   UpdateResult out;
   out.accepted = k.accepted;
@@ -181,7 +192,55 @@ void InsGnssFilter<N>::feed_back() {
     clock_offset_ -= x_(layout_.clk);
     clock_drift_ -= x_(layout_.clk + 1);
   }
+  if (layout_.veh >= 0) {  // residuals "true minus applied" (land_vehicle.hpp)
+    odometer_scale_factor_ += x_(layout_.veh);
+    C_b_v_ = exp_so3(Vector3d(0.0, x_(layout_.veh + 1), x_(layout_.veh + 2))) * C_b_v_;
+  }
   x_.setZero();
+}
+
+template <int N>
+Matrix3d InsGnssFilter<N>::mounting_estimate() const {
+  if (layout_.veh < 0) return C_b_v_;
+  return exp_so3(Vector3d(0.0, x_(layout_.veh + 1), x_(layout_.veh + 2))) * C_b_v_;
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_odometer(double speed, double var) {
+  if (layout_.veh < 0) throw std::logic_error("InsGnssFilter::update_odometer: no vehicle states");
+  flush_covariance();
+  const VehicleRows<N> rows(ins_, w_ib_b_, f_ib_b_, A_g_, config_.odometer_lever_arm_b, C_b_v_, layout_);
+  const LinearMeasurement<1, N> m = rows.odometer(speed, odometer_scale_factor_, var);
+  return apply_update<1>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[1]);
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_nonholonomic(const Eigen::Vector2d& z, const Eigen::Matrix2d& R) {
+  if (layout_.veh < 0) throw std::logic_error("InsGnssFilter::update_nonholonomic: no vehicle states");
+  flush_covariance();
+  const VehicleRows<N> rows(ins_, w_ib_b_, f_ib_b_, A_g_, config_.odometer_lever_arm_b, C_b_v_, layout_);
+  const LinearMeasurement<2, N> m = rows.nonholonomic(z, R);
+  return apply_update<2>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[2]);
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_zero_velocity(const Vector3d& z_v, double var) {
+  flush_covariance();
+  const LinearMeasurement<3, N> m = zero_velocity_measurement<N>(ins_, z_v, var);
+  return apply_update<3>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[3]);
+}
+
+template <int N>
+UpdateResult InsGnssFilter<N>::update_zero_angular_rate(const Vector3d& z_w, double var) {
+  flush_covariance();
+  // The corrected rate of one IMU interval carries that interval's white gyro
+  // noise: variance S_g / dt per axis (the ARW root-PSD squared over dt).
+  const double dt = last_dt_ > 0.0 ? last_dt_ : 1.0;
+  const Vector3d arw = config_.imu.gyro_noise.cwiseAbs2() / dt;
+  LinearMeasurement<3, N> m =
+      zero_angular_rate_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, layout_, z_w, var);
+  m.R.diagonal() += arw;
+  return apply_update<3>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[3]);
 }
 
 template <int N>

@@ -114,16 +114,18 @@ struct StateLayout {
   int gg = -1;             // gyro g-sensitivity G_g (9, row-major)
   int gma = -1, gmg = -1;  // first-order Gauss-Markov biases beside the bias states (3 each)
   int clk = -1;            // receiver clock offset [m] at clk, drift [m/s] at clk + 1 (tight coupling)
+  int veh = -1;            // land vehicle (nav/aiding/land_vehicle.hpp): odometer scale factor [-] at veh,
+                           // mounting pitch, yaw [rad] (vehicle frame) at veh + 1, veh + 2
   constexpr int considered() const { return size - estimated; }
   constexpr bool operator==(const StateLayout&) const = default;
 };
 
 /// The layout of a filter that estimates `states` (+ 6 Gauss-Markov bias
-/// states when gauss_markov, + 2 receiver clock states when clock) and
-/// considers the terms `consider` (terms the state set estimates are
-/// estimated, not considered).
+/// states when gauss_markov, + 2 receiver clock states when clock, + 3
+/// land-vehicle states when vehicle) and considers the terms `consider`
+/// (terms the state set estimates are estimated, not considered).
 constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, unsigned consider = kNoTerms,
-                                   bool clock = false) {
+                                   bool clock = false, bool vehicle = false) {
   StateLayout L;
   const unsigned est = estimated_terms(states);
   consider &= ~est;
@@ -150,6 +152,7 @@ constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, u
     L.gmg = take(3);
   }
   if (clock) L.clk = take(2);
+  if (vehicle) L.veh = take(3);
   L.estimated = n;
   place(consider);
   L.size = n;
@@ -168,17 +171,22 @@ constexpr StateLayout standard_layout(int N) {
 }
 
 /// The state sizes a filter can be built with: every state set, with or
-/// without Gauss-Markov states, with any consider list (loose coupling), and
-/// every state set with or without Gauss-Markov states plus the 2 clock
-/// states (tight coupling, no consider list); instantiated per size
-/// (cmake/StateSizes.cmake) and dispatched at run time by the engine.
+/// without Gauss-Markov states, with any consider list (loose coupling); the
+/// same plus the 3 land-vehicle states (whose sizes are loose sizes but for
+/// 18, 45 and 51); and every state set with or without Gauss-Markov states
+/// plus the 2 clock states (tight coupling, no consider list, no vehicle
+/// states); instantiated per size (cmake/StateSizes.cmake) and dispatched at
+/// run time by the engine.
 inline constexpr int kLooseStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48};
+inline constexpr int kVehicleStateSizes[] = {18, 45, 51};  // loose + vehicle sizes that are not loose sizes
 inline constexpr int kTightStateSizes[] = {17, 23, 29, 35, 41, 44, 50};
-inline constexpr int kStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48, 17, 23, 29, 35, 41, 44, 50};
-/// X(N) for each of kLooseStateSizes (what loose coupling and the covariance
-/// analysis can have) and for each of kStateSizes (the filter and the trial).
+inline constexpr int kStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48, 18, 45, 51, 17, 23, 29, 35, 41, 44, 50};
+/// X(N) for each of kLooseStateSizes (what loose coupling without vehicle
+/// states and the covariance analysis can have) and for each of kStateSizes
+/// (the filter and the trial).
 #define NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(15) X(21) X(24) X(27) X(30) X(33) X(36) X(39) X(42) X(48)
-#define NAVMC_FOR_EACH_STATE_SIZE(X) NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(17) X(23) X(29) X(35) X(41) X(44) X(50)
+#define NAVMC_FOR_EACH_STATE_SIZE(X) \
+  NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(18) X(45) X(51) X(17) X(23) X(29) X(35) X(41) X(44) X(50)
 
 /// Row and column of the k-th cross-coupling element of M (row-major off-diagonal).
 inline constexpr int offdiag_row[6] = {0, 0, 1, 1, 2, 2};

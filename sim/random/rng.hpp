@@ -58,6 +58,7 @@ inline constexpr std::uint32_t gnss_noise = 3;      // GnssReceiver; its terms u
 inline constexpr std::uint32_t initial_errors = 4;  // initial navigation errors of the filter
 inline constexpr std::uint32_t trajectory = 5;      // random elements of the truth, if any
 inline constexpr std::uint32_t gnss_satellites = 6; // SatelliteFixReceiver: per-satellite ranging errors, receiver clock (ranging_sub)
+inline constexpr std::uint32_t vehicle = 7;         // land vehicle: mounting, odometer, constraint and stationary noise (vehicle_sub)
 inline constexpr std::uint32_t user = 1u << 16;     // first id free for experiments and tests
 inline constexpr std::uint32_t max_id = (1u << 24) - 1;  // ids are 24 bits; the top 8 bits number sub-streams
 }  // namespace stream

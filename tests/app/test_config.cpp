@@ -1,11 +1,13 @@
 // Unit parser and configuration tree: conversions against the definitions of
-// the units, and the error contract (key path, file:line, did-you-mean).
+// the units, and the error contract (key path, file:line, did-you-mean); the
+// land-vehicle blocks (vehicle:, filter.aiding:) read through it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "app/config/node.hpp"
 #include "app/config/units.hpp"
+#include "app/config/vehicle_config.hpp"
 
 using namespace navmc::app;
 
@@ -144,4 +146,191 @@ TEST(Config, RoundTripThroughYamlText) {
   const auto back = parse_yaml_text(to_yaml(*t), "b.yaml");
   EXPECT_EQ(Node(back, "")["imu"]["rate"].string(), "100 Hz");
   EXPECT_EQ(Node(back, "")["imu"]["gyro"]["noise"].size(), 3u);
+}
+
+// --- the land-vehicle blocks (app/config/vehicle_config.hpp, issue 20) ---
+
+namespace {
+constexpr double kDeg = kPi / 180.0;
+
+Node vehicle_root(const std::string& text) { return Node(parse_yaml_text(text, "v.yaml"), ""); }
+
+// The key path and the file:line of the error that `f` throws.
+template <class F>
+std::string config_error(F f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* const kVehicle =
+    "vehicle:\n"
+    "  mounting: {sigma: [0.1 deg, 0.5 deg, 0.5 deg], value: [0, 0, 2 mrad]}\n"
+    "  constraint_noise: {lateral: 0.1 m/s, vertical: 0.05 m/s}\n"
+    "  stationary_noise: {velocity: 0.005 m/s, angular_rate: 0.005 deg/s}\n"
+    "  odometer:\n"
+    "    rate: 10 Hz\n"
+    "    lever_arm: [-1.2 m, 0.8 m, 0.3 m]\n"
+    "    scale_factor: {sigma: 0.5 %, value: 1000 ppm}\n"
+    "    noise: 0.02 m/s\n"
+    "    quantization: 1 cm\n";
+}  // namespace
+
+TEST(VehicleConfig, ConvertsEveryKeyToSi) {
+  const navmc::sim::VehicleSpec v = parse_vehicle(vehicle_root(kVehicle)["vehicle"]);
+  EXPECT_TRUE(v.present);
+  EXPECT_NEAR(v.mounting_sigma.x(), 0.1 * kDeg, 1e-15);
+  EXPECT_NEAR(v.mounting_sigma.y(), 0.5 * kDeg, 1e-15);
+  EXPECT_NEAR(v.mounting_sigma.z(), 0.5 * kDeg, 1e-15);
+  EXPECT_EQ(v.mounting_value.x(), 0.0);
+  EXPECT_NEAR(v.mounting_value.z(), 2e-3, 1e-18);
+  EXPECT_DOUBLE_EQ(v.lateral_noise, 0.1);
+  EXPECT_DOUBLE_EQ(v.vertical_noise, 0.05);
+  EXPECT_DOUBLE_EQ(v.zero_velocity_noise, 0.005);
+  EXPECT_NEAR(v.zero_rate_noise, 0.005 * kDeg, 1e-18);
+  const navmc::sim::OdometerSpec& o = v.odometer;
+  EXPECT_TRUE(o.enabled);
+  EXPECT_DOUBLE_EQ(o.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(o.lever_arm_b.x(), -1.2);
+  EXPECT_DOUBLE_EQ(o.lever_arm_b.y(), 0.8);
+  EXPECT_DOUBLE_EQ(o.lever_arm_b.z(), 0.3);
+  EXPECT_NEAR(o.scale_factor_sigma, 0.005, 1e-18);  // 0.5 %
+  EXPECT_NEAR(o.scale_factor_value, 1e-3, 1e-18);   // 1000 ppm
+  EXPECT_DOUBLE_EQ(o.noise, 0.02);
+  EXPECT_NEAR(o.quantization, 0.01, 1e-18);
+}
+
+TEST(VehicleConfig, DefaultsAndBroadcast) {
+  // An empty block: a vehicle with no mounting error, perfect constraints and no odometer.
+  const navmc::sim::VehicleSpec e = parse_vehicle(vehicle_root("vehicle: {}\n")["vehicle"]);
+  EXPECT_TRUE(e.present);
+  EXPECT_TRUE(e.mounting_sigma.isZero(0.0));
+  EXPECT_TRUE(e.mounting_value.isZero(0.0));
+  EXPECT_EQ(e.lateral_noise, 0.0);
+  EXPECT_EQ(e.zero_rate_noise, 0.0);
+  EXPECT_FALSE(e.odometer.enabled);
+  // A scalar mounting sigma applies to roll, pitch and yaw; an odometer with only its rate.
+  const navmc::sim::VehicleSpec b =
+      parse_vehicle(vehicle_root("vehicle: {mounting: {sigma: 1 deg}, odometer: {rate: 5 Hz}}\n")["vehicle"]);
+  EXPECT_NEAR(b.mounting_sigma.x(), kDeg, 1e-15);
+  EXPECT_NEAR(b.mounting_sigma.z(), kDeg, 1e-15);
+  EXPECT_TRUE(b.odometer.enabled);
+  EXPECT_DOUBLE_EQ(b.odometer.rate_hz, 5.0);
+  EXPECT_TRUE(b.odometer.lever_arm_b.isZero(0.0));
+  EXPECT_EQ(b.odometer.scale_factor_sigma, 0.0);
+  EXPECT_EQ(b.odometer.quantization, 0.0);
+  // No block at all: the scenario's VehicleSpec{} is "no vehicle".
+  EXPECT_FALSE(navmc::sim::VehicleSpec{}.present);
+}
+
+TEST(VehicleConfig, MatchedModelDefaultsToTheVehicleAndMergesOverrides) {
+  // filter.model.vehicle is the truth's block with the model's keys on top
+  // (the loader's merge, scenario_from_tree, as for filter.model.gnss).
+  const auto truth = parse_yaml_text(kVehicle, "v.yaml");
+  const Node t(truth, "");
+  const navmc::sim::VehicleSpec v = parse_vehicle(t["vehicle"]);
+  {
+    const TreePtr model = t["vehicle"].tree()->clone();
+    const navmc::sim::VehicleSpec m = parse_vehicle(Node(model, "filter.model.vehicle"));
+    EXPECT_EQ(m.mounting_sigma, v.mounting_sigma);
+    EXPECT_EQ(m.lateral_noise, v.lateral_noise);
+    EXPECT_EQ(m.odometer.scale_factor_sigma, v.odometer.scale_factor_sigma);
+    EXPECT_EQ(m.odometer.rate_hz, v.odometer.rate_hz);
+  }
+  const TreePtr model = t["vehicle"].tree()->clone();
+  merge_into(*model, *parse_yaml_text("constraint_noise: {lateral: 0.3 m/s}\nodometer: {scale_factor: {sigma: 1 %}}\n",
+                                      "m.yaml"));
+  const navmc::sim::VehicleSpec m = parse_vehicle(Node(model, "filter.model.vehicle"));
+  EXPECT_DOUBLE_EQ(m.lateral_noise, 0.3);                   // overridden
+  EXPECT_DOUBLE_EQ(m.vertical_noise, 0.05);                 // from the vehicle
+  EXPECT_NEAR(m.odometer.scale_factor_sigma, 0.01, 1e-18);  // overridden
+  EXPECT_NEAR(m.odometer.scale_factor_value, 1e-3, 1e-18);  // from the vehicle
+  EXPECT_DOUBLE_EQ(m.odometer.noise, 0.02);
+}
+
+TEST(VehicleConfig, ErrorsNameTheKeyPath) {
+  auto error = [](const std::string& text) {
+    return config_error([&] { (void)parse_vehicle(vehicle_root(text)["vehicle"]); });
+  };
+  std::string m = error("vehicle:\n  constraint_noise: {lateral: -0.1 m/s}\n");
+  EXPECT_NE(m.find("v.yaml:2"), std::string::npos) << m;
+  EXPECT_NE(m.find("vehicle.constraint_noise.lateral"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  m = error("vehicle:\n  mounting: {sigma: 1 m}\n");  // a length is not an angle
+  EXPECT_NE(m.find("vehicle.mounting.sigma"), std::string::npos) << m;
+  m = error("vehicle:\n  mounting: {sigma: [-1 deg, 0, 0]}\n");
+  EXPECT_NE(m.find("vehicle.mounting.sigma"), std::string::npos) << m;
+  m = error("vehicle:\n  stationary_noise: {angular_rate: 1 m/s}\n");
+  EXPECT_NE(m.find("vehicle.stationary_noise.angular_rate"), std::string::npos) << m;
+  m = error("vehicle:\n  odometer: {lever_arm: [0, 0, 0]}\n");  // rate is required
+  EXPECT_NE(m.find("vehicle.odometer: missing required key 'rate'"), std::string::npos) << m;
+  m = error("vehicle:\n  odometer: {rate: 0 Hz}\n");
+  EXPECT_NE(m.find("vehicle.odometer.rate"), std::string::npos) << m;
+  m = error("vehicle:\n  odometer: {rate: 10 Hz, scale_factor: {sigma: 1 deg}}\n");
+  EXPECT_NE(m.find("vehicle.odometer.scale_factor.sigma"), std::string::npos) << m;
+  m = error("vehicle:\n  odometer: {rate: 10 Hz, scale_factor: {value: -100 %}}\n");
+  EXPECT_NE(m.find("vehicle.odometer.scale_factor.value"), std::string::npos) << m;
+  m = error("vehicle:\n  odometer: {rate: 10 Hz, quantization: -1 cm}\n");
+  EXPECT_NE(m.find("vehicle.odometer.quantization"), std::string::npos) << m;
+  m = error("vehicle:\n  odometer: {rate: 10 Hz, noise: -0.1 m/s}\n");
+  EXPECT_NE(m.find("vehicle.odometer.noise"), std::string::npos) << m;
+  m = error("vehicle:\n  odometr: {rate: 10 Hz}\n");
+  EXPECT_NE(m.find("did you mean 'odometer'"), std::string::npos) << m;
+}
+
+TEST(AidingConfig, ParsesAidsRateAndDetection) {
+  const Node root = vehicle_root(
+      "aiding:\n"
+      "  odometer: true\n"
+      "  nonholonomic: true\n"
+      "  zero_velocity: true\n"
+      "  zero_angular_rate: false\n"
+      "  rate: 5 Hz\n"
+      "  stationary: {detection: imu, window: 0.5 s, accel_std: 0.02 m/s^2, gyro_rate: 0.5 deg/s}\n");
+  const navmc::engine::AidingSpec a = parse_aiding(root["aiding"]);
+  EXPECT_TRUE(a.odometer);
+  EXPECT_TRUE(a.nonholonomic);
+  EXPECT_TRUE(a.zero_velocity);
+  EXPECT_FALSE(a.zero_angular_rate);
+  EXPECT_TRUE(a.vehicle_states());
+  EXPECT_DOUBLE_EQ(a.rate_hz, 5.0);
+  EXPECT_EQ(a.detection, navmc::engine::StationaryDetection::imu);
+  EXPECT_DOUBLE_EQ(a.detector.window, 0.5);
+  EXPECT_DOUBLE_EQ(a.detector.accel_std, 0.02);
+  EXPECT_NEAR(a.detector.gyro_rate, 0.5 * kDeg, 1e-16);
+  // Defaults: no aid, 10 Hz, scenario detection, the detector's own thresholds.
+  const navmc::engine::AidingSpec d = parse_aiding(vehicle_root("aiding: {}\n")["aiding"]);
+  EXPECT_FALSE(d.any());
+  EXPECT_FALSE(d.vehicle_states());
+  EXPECT_DOUBLE_EQ(d.rate_hz, 10.0);
+  EXPECT_EQ(d.detection, navmc::engine::StationaryDetection::scenario);
+  EXPECT_EQ(d.detector.window, navmc::nav::StationarityThresholds{}.window);
+  EXPECT_EQ(d.detector.gyro_rate, navmc::nav::StationarityThresholds{}.gyro_rate);
+  // ZUPT / ZARU alone add no vehicle states.
+  EXPECT_FALSE(parse_aiding(vehicle_root("aiding: {zero_velocity: true}\n")["aiding"]).vehicle_states());
+}
+
+TEST(AidingConfig, ErrorsNameTheKeyPath) {
+  auto error = [](const std::string& text) {
+    return config_error([&] { (void)parse_aiding(vehicle_root(text)["aiding"]); });
+  };
+  std::string m = error("aiding:\n  stationary: {detection: lidar}\n");
+  EXPECT_NE(m.find("v.yaml:2"), std::string::npos) << m;
+  EXPECT_NE(m.find("aiding.stationary.detection"), std::string::npos) << m;
+  EXPECT_NE(m.find("scenario"), std::string::npos) << m;  // the choices are listed
+  m = error("aiding:\n  stationary: {window: -1 s}\n");
+  EXPECT_NE(m.find("aiding.stationary.window"), std::string::npos) << m;
+  m = error("aiding:\n  stationary: {accel_std: 0}\n");
+  EXPECT_NE(m.find("aiding.stationary.accel_std"), std::string::npos) << m;
+  m = error("aiding:\n  stationary: {gyro_rate: 10 deg/h}\n");  // below the Earth rate
+  EXPECT_NE(m.find("aiding.stationary.gyro_rate"), std::string::npos) << m;
+  m = error("aiding:\n  rate: -10 Hz\n");
+  EXPECT_NE(m.find("aiding.rate"), std::string::npos) << m;
+  m = error("aiding:\n  odometer: yes please\n");
+  EXPECT_NE(m.find("aiding.odometer"), std::string::npos) << m;
+  m = error("aiding:\n  zupt: true\n");
+  EXPECT_NE(m.find("unknown key 'zupt'"), std::string::npos) << m;
 }

@@ -298,6 +298,23 @@ TEST(StateLayout, EverySizeIsInstantiated) {
         EXPECT_NE(std::find(std::begin(kStateSizes), std::end(kStateSizes), n), std::end(kStateSizes)) << n;
         EXPECT_NE(std::find(std::begin(kLooseStateSizes), std::end(kLooseStateSizes), n), std::end(kLooseStateSizes));
       }
+  // Land vehicle: + 3 states after the estimated blocks, with any consider
+  // list (loose coupling); every size is a loose size or one of kVehicleStateSizes.
+  for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
+    for (const bool gm : {false, true})
+      for (unsigned consider = 0; consider < 8; ++consider) {
+        const StateLayout L = state_layout(st, gm, consider, false, true);
+        const StateLayout L0 = state_layout(st, gm, consider);
+        EXPECT_EQ(L.size, L0.size + 3);
+        EXPECT_EQ(L.estimated, L0.estimated + 3);
+        EXPECT_EQ(L.veh, L0.estimated);
+        EXPECT_NE(std::find(std::begin(kStateSizes), std::end(kStateSizes), L.size), std::end(kStateSizes)) << L.size;
+        const bool loose = std::find(std::begin(kLooseStateSizes), std::end(kLooseStateSizes), L.size) !=
+                           std::end(kLooseStateSizes);
+        const bool vehicle = std::find(std::begin(kVehicleStateSizes), std::end(kVehicleStateSizes), L.size) !=
+                             std::end(kVehicleStateSizes);
+        EXPECT_TRUE(loose || vehicle) << L.size;
+      }
   // Tight coupling: + 2 clock states after the estimated blocks, no consider list.
   for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
     for (const bool gm : {false, true}) {

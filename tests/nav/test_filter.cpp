@@ -16,6 +16,7 @@
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/core/rotation.hpp"
+#include "nav/aiding/land_vehicle.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 #include "nav/gnss/loosely_coupled.hpp"
 #include "nav/gnss/tightly_coupled.hpp"
@@ -334,6 +335,92 @@ TEST(TightlyCoupled, JacobiansMatchCentralDifferencesScaleFactorsGaussMarkov29) 
 }
 TEST(TightlyCoupled, JacobiansMatchCentralDifferencesGSensitivity44) {
   check_tight_jacobians<44>(state_layout(StateSet::g_sensitivity, false, kNoTerms, true));
+}
+
+// Land-vehicle rows (nav/aiding/land_vehicle.hpp) against central
+// differences of measured-minus-predicted, the truth built from the error
+// state as above: sensors by add_sensor_states, navigation by
+// remove_nav_error, odometer scale factor s = s^ + x_s and mounting
+// C_b_v = exp([(0, x_my, x_mz) x]) C^_b_v.
+template <int N>
+void check_vehicle_jacobians(const StateLayout& L) {
+  ASSERT_GE(L.veh, 0);
+  const Vector3d l_bw_b(-1.3, 0.75, 0.35);
+  const Vector3d f_hat(0.4, -0.3, -9.7);
+  const double s_hat = 0.012;
+  const Matrix3d C_hat = mounting_dcm(Vector3d(0.01, -0.02, 0.03));
+  for (const HCase& c : h_cases()) {
+    const Matrix3d A_g = sensor_correction_matrix(c.applied.M_g);
+    const Vector3d w_hat = A_g * (c.w_meas - c.applied.gyro_bias() - c.applied.G_g * f_hat);
+    struct TrueWheel {
+      NavState nav;
+      Vector3d w_ib_b, u_v;
+      double s;
+    };
+    auto truth_of = [&](const Vec<N>& dx) {
+      TrueWheel t;
+      const ImuErrorEstimate ts = add_sensor_states<N>(c.applied, dx, L);
+      t.w_ib_b = sensor_correction_matrix(ts.M_g) * (c.w_meas - ts.gyro_bias() - ts.G_g * f_hat);
+      t.nav = remove_nav_error(c.est, dx.template head<9>());
+      const Matrix3d C_true = exp_so3(Vector3d(0.0, dx(L.veh + 1), dx(L.veh + 2))) * C_hat;
+      t.u_v = wheel_velocity_v(t.nav, t.w_ib_b, l_bw_b, C_true);
+      t.s = s_hat + dx(L.veh);
+      return t;
+    };
+    const VehicleRows<N> rows(c.est, w_hat, f_hat, A_g, l_bw_b, C_hat, L);
+    auto z_odo = [&](const Vec<N>& dx) -> Eigen::Matrix<double, 1, 1> {
+      const TrueWheel t = truth_of(dx);
+      return rows.odometer((1.0 + t.s) * t.u_v.x(), s_hat, 1.0).z;
+    };
+    auto z_nhc = [&](const Vec<N>& dx) -> Eigen::Vector2d {
+      const TrueWheel t = truth_of(dx);
+      return rows.nonholonomic(t.u_v.template tail<2>(), Eigen::Matrix2d::Identity()).z;
+    };
+    auto z_zupt = [&](const Vec<N>& dx) -> Vector3d {
+      return zero_velocity_measurement<N>(c.est, truth_of(dx).nav.v_eb_e, 1.0).z;
+    };
+    auto z_zaru = [&](const Vec<N>& dx) -> Vector3d {
+      const TrueWheel t = truth_of(dx);
+      return zero_angular_rate_measurement<N>(c.est, w_hat, f_hat, A_g, L, earth_referenced_rate(t.nav, t.w_ib_b),
+                                              1.0)
+          .z;
+    };
+    const Vec<N> zero = Vec<N>::Zero();
+    // At the estimate the truth's measurements are the predictions: zero innovations.
+    EXPECT_LT(std::abs(z_odo(zero)(0)), 1e-12);
+    EXPECT_LT(z_nhc(zero).norm(), 1e-12);
+    EXPECT_LT(z_zupt(zero).norm(), 1e-12);
+    EXPECT_LT(z_zaru(zero).norm(), 1e-15);
+    const Vec<N> h = measurement_steps<N>(L);
+    const auto m_odo = rows.odometer(0.0, s_hat, 2.0);
+    const auto m_nhc = rows.nonholonomic(Eigen::Vector2d::Zero(), 3.0 * Eigen::Matrix2d::Identity());
+    const auto m_zupt = zero_velocity_measurement<N>(c.est, Vector3d::Zero(), 4.0);
+    const auto m_zaru = zero_angular_rate_measurement<N>(c.est, w_hat, f_hat, A_g, L, Vector3d::Zero(), 5.0);
+    EXPECT_EQ(m_odo.R(0, 0), 2.0);
+    EXPECT_EQ(m_nhc.R, 3.0 * Eigen::Matrix2d::Identity());
+    EXPECT_EQ(m_zupt.R, 4.0 * Matrix3d::Identity());
+    EXPECT_EQ(m_zaru.R, 5.0 * Matrix3d::Identity());
+    // Rows of 1 and 2 stacked into 3-row blocks for expect_H_matches.
+    Eigen::Matrix<double, 3, N> H_wheel, Hn_wheel;
+    H_wheel << m_odo.H, m_nhc.H;
+    Hn_wheel << test::numerical_jacobian<1, N>(z_odo, zero, h), test::numerical_jacobian<2, N>(z_nhc, zero, h);
+    const std::string what = "N=" + std::to_string(N) + " " + c.name;
+    expect_H_matches<3, N>(H_wheel, Hn_wheel, what + " odometer+NHC", L);
+    expect_H_matches<3, N>(m_zupt.H, test::numerical_jacobian<3, N>(z_zupt, zero, h), what + " ZUPT", L);
+    expect_H_matches<3, N>(m_zaru.H, test::numerical_jacobian<3, N>(z_zaru, zero, h), what + " ZARU", L);
+    // The odometer sees its scale factor with the predicted forward speed.
+    EXPECT_NEAR(m_odo.H(0, L.veh), rows.u_v.x(), 1e-12 * (1.0 + std::abs(rows.u_v.x())));
+  }
+}
+
+TEST(LandVehicle, JacobiansMatchCentralDifferences18) {
+  check_vehicle_jacobians<18>(state_layout(StateSet::biases, false, kNoTerms, false, true));
+}
+TEST(LandVehicle, JacobiansMatchCentralDifferencesGSensitivity45) {
+  check_vehicle_jacobians<45>(state_layout(StateSet::g_sensitivity, false, kNoTerms, false, true));
+}
+TEST(LandVehicle, JacobiansMatchCentralDifferencesCrossCouplingsGaussMarkov42) {
+  check_vehicle_jacobians<42>(state_layout(StateSet::cross_couplings, true, kNoTerms, false, true));
 }
 
 // ---------------------------------------------------------------------------
