@@ -174,6 +174,7 @@ class Trial {
   sim::Odometer odometer_;
   nav::StationarityDetector detector_;
   std::size_t stationary_cursor_ = 0;
+  double last_odometer_speed_ = 0.0;  // the last odometer output [m/s] (IMU stationarity detection)
   nav::SatelliteSet visible_;                                // this epoch's satellites (no heap per epoch)
   std::array<double, nav::kMaxSatellites> elevations_{};     // and their elevations [rad]
   nav::RangingVariances ranging_var_{};                      // the variances the filter believes (tight coupling)
@@ -326,6 +327,7 @@ void Trial<N>::aid_updates(std::int64_t k, int epoch, bool odometer_epoch, bool 
     u_v = nav::wheel_velocity_v(truth_.state(k), truth_.w_ib_b[uk], veh.odometer.lever_arm_b, vehicle_.C_b_v);
   if (odometer_epoch && aid.odometer) {
     const double z = odometer_.measure(u_v.x(), 1.0 / veh.odometer.rate_hz);
+    last_odometer_speed_ = z;
     count(Aid::odometer, epoch, filter_.update_odometer(z, R.odometer));
   }
   if (aiding_epoch && aid.nonholonomic) {
@@ -333,8 +335,13 @@ void Trial<N>::aid_updates(std::int64_t k, int epoch, bool odometer_epoch, bool 
                             u_v.z() + veh.vertical_noise * rng_constraint_.normal());
     count(Aid::nonholonomic, epoch, filter_.update_nonholonomic(z, R.nonholonomic.asDiagonal()));
   }
-  const bool stationary =
-      aid.detection == StationaryDetection::imu ? detected : aiding_epoch && truth_stationary(truth_.time(k));
+  // IMU detection: a car cruising at constant velocity without vibration
+  // passes the IMU test too, so with the odometer aid the window also needs
+  // the last odometer speed within 3 sigma (the filter's belief) of zero.
+  const bool wheels_still = !aid.odometer || std::abs(last_odometer_speed_) <= 3.0 * std::sqrt(R.odometer);
+  const bool stationary = aid.detection == StationaryDetection::imu
+                              ? detected && wheels_still
+                              : aiding_epoch && truth_stationary(truth_.time(k));
   if (!stationary) return;
   if (aid.zero_velocity) {
     const Vector3d z = veh.zero_velocity_noise * normal3(rng_stationary_);

@@ -24,7 +24,7 @@ vehicle:
     lever_arm: [-1.4 m, 0.75 m, 0.4 m]   # body axes, IMU to the rear-left wheel's contact point
     scale_factor: {sigma: 0.3 %}
     noise: 0.02 m/s
-    quantization: 0.01 m                 # distance per pulse
+    quantization: 0.002 m                # distance per pulse (a 1 cm pulse at 10 Hz: README)
 
 filter:
   aiding:

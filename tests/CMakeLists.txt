@@ -85,6 +85,8 @@ set_tests_properties(interop_cli PROPERTIES TIMEOUT 300)
 # GNSS satellites from the command line: urban canyon, plots, the coupling trade study (issue 19).
 add_test(NAME satellites_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/satellites_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(satellites_cli PROPERTIES TIMEOUT 300)
+add_test(NAME vehicle_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/vehicle_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(vehicle_cli PROPERTIES TIMEOUT 300)
 add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenarios.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/bad)
 set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)

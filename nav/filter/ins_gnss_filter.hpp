@@ -49,6 +49,9 @@
 
 namespace navmc::nav {
 
+template <int M, int N>
+struct LinearMeasurement;  // nav/gnss/loosely_coupled.hpp
+
 /// How GNSS enters the filter (filter.integration).
 enum class Integration {
   loosely_coupled,  // position/velocity fixes (update_position, update_position_velocity)
@@ -87,8 +90,10 @@ struct FilterConfig : FilterOptions {
   ImuNoiseModel imu;            // noise and sensor-error dynamics the filter believes
   Vector3d lever_arm_b = Vector3d::Zero();  // l_ba_b, IMU to GNSS antenna in body axes [m]
   double gate_threshold = 0.0;  // NIS threshold, 0 = off; the caller computes it from a chi-square quantile [-]
-  // NIS thresholds of the land-vehicle aids by measurement dimension (index
-  // 1: odometer, 2: NHC, 3: ZUPT / ZARU; 0 = off) [-]
+  // NIS thresholds of the land-vehicle aids by measurement dimension (0 =
+  // off) [-]. The aids update row by row (R diagonal), so each row is gated
+  // with aiding_gate_threshold[1]; [2] and [3] are the thresholds of the
+  // whole NHC / ZUPT / ZARU, for callers that test the summed NIS.
   std::array<double, 4> aiding_gate_threshold{};
   // Tight coupling: the receiver clock model (Groves 14.2.7) and its initial estimate.
   double clock_phase_psd = 0.0;      // S_cphi, white noise on the offset [m^2/s]
@@ -211,6 +216,10 @@ class InsGnssFilter {
   template <int M>
   UpdateResult apply_update(const Eigen::Matrix<double, M, 1>& z, const Eigen::Matrix<double, M, N>& H,
                             const Eigen::Matrix<double, M, M>& R, bool feedback = true, double gate = -1.0);
+  // The M rows of a land-vehicle aid (R diagonal) as sequential scalar
+  // updates, one feedback after the last (ins_gnss_filter_impl.hpp).
+  template <int M>
+  UpdateResult update_rows(const LinearMeasurement<M, N>& m);
   void feed_back();
   void refresh_sensor_correction();
   void propagate_clock(double T, StateVector* x);

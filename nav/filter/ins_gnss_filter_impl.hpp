@@ -181,6 +181,35 @@ UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z
   return out;
 }
 
+// The land-vehicle aids: R is diagonal, so the M rows are M independent
+// scalar measurements, and updating with them one after the other (each
+// innovation z_i - H_i x with the x of the rows before it, all linearized
+// at this epoch's state) equals the batch update exactly, at O(N^2) per row
+// (scalar_joseph_update) instead of the O(N^3) dense Joseph form (README
+// "Land-vehicle aiding" has the cost per trial-epoch). Each row has its own
+// gate (chi-square with 1 dof); the result is accepted when any row is, with
+// the NIS summed over the rows (chi-square with M dof for a consistent
+// filter), and closed loop feeds back once, after the last row.
+template <int N>
+template <int M>
+UpdateResult InsGnssFilter<N>::update_rows(const LinearMeasurement<M, N>& m) {
+  UpdateResult out;
+  out.dim = M;
+  bool any = false;
+  for (int i = 0; i < M; ++i) {
+    const UpdateResult r =
+        apply_update<1>(Eigen::Matrix<double, 1, 1>(m.z(i)), Eigen::Matrix<double, 1, N>(m.H.row(i)),
+                        Eigen::Matrix<double, 1, 1>(m.R(i, i)), false, config_.aiding_gate_threshold[1]);
+    out.nis += r.nis;
+    out.innovation(i) = r.innovation(0);
+    out.S(i, i) = r.S(0, 0);
+    any = any || r.accepted;
+  }
+  out.accepted = any;
+  if (any) feed_back();
+  return out;
+}
+
 template <int N>
 void InsGnssFilter<N>::feed_back() {
   if (config_.architecture != Architecture::closed_loop) return;
@@ -211,7 +240,7 @@ UpdateResult InsGnssFilter<N>::update_odometer(double speed, double var) {
   flush_covariance();
   const VehicleRows<N> rows(ins_, w_ib_b_, f_ib_b_, A_g_, config_.odometer_lever_arm_b, C_b_v_, layout_);
   const LinearMeasurement<1, N> m = rows.odometer(speed, odometer_scale_factor_, var);
-  return apply_update<1>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[1]);
+  return update_rows<1>(m);
 }
 
 template <int N>
@@ -219,15 +248,17 @@ UpdateResult InsGnssFilter<N>::update_nonholonomic(const Eigen::Vector2d& z, con
   if (layout_.veh < 0) throw std::logic_error("InsGnssFilter::update_nonholonomic: no vehicle states");
   flush_covariance();
   const VehicleRows<N> rows(ins_, w_ib_b_, f_ib_b_, A_g_, config_.odometer_lever_arm_b, C_b_v_, layout_);
+  if (R(0, 1) != 0.0 || R(1, 0) != 0.0)
+    throw std::invalid_argument("InsGnssFilter::update_nonholonomic: R must be diagonal");
   const LinearMeasurement<2, N> m = rows.nonholonomic(z, R);
-  return apply_update<2>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[2]);
+  return update_rows<2>(m);
 }
 
 template <int N>
 UpdateResult InsGnssFilter<N>::update_zero_velocity(const Vector3d& z_v, double var) {
   flush_covariance();
   const LinearMeasurement<3, N> m = zero_velocity_measurement<N>(ins_, z_v, var);
-  return apply_update<3>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[3]);
+  return update_rows<3>(m);
 }
 
 template <int N>
@@ -240,7 +271,7 @@ UpdateResult InsGnssFilter<N>::update_zero_angular_rate(const Vector3d& z_w, dou
   LinearMeasurement<3, N> m =
       zero_angular_rate_measurement<N>(ins_, w_ib_b_, f_ib_b_, A_g_, layout_, z_w, var);
   m.R.diagonal() += arw;
-  return apply_update<3>(m.z, m.H, m.R, true, config_.aiding_gate_threshold[3]);
+  return update_rows<3>(m);
 }
 
 template <int N>

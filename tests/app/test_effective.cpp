@@ -105,11 +105,36 @@ TEST_P(EffectiveValues, ReloadGivesTheSameScenario) {
   EXPECT_EQ(s1.filter.use_velocity, s2.filter.use_velocity);
   EXPECT_DOUBLE_EQ(s1.output.rate_hz, s2.output.rate_hz);
   EXPECT_EQ(s1.output.per_trial, s2.output.per_trial);
+  // Land vehicle (car-odometer.yaml): the vehicle, its model and the aids.
+  for (const auto* v : {&s1.vehicle, &s1.filter.model_vehicle}) {
+    const auto& w = v == &s1.vehicle ? s2.vehicle : s2.filter.model_vehicle;
+    EXPECT_EQ(v->present, w.present);
+    expect_near3(v->mounting_sigma, w.mounting_sigma, "vehicle.mounting.sigma");
+    expect_near3(v->mounting_value, w.mounting_value, "vehicle.mounting.value");
+    EXPECT_NEAR(v->lateral_noise, w.lateral_noise, 1e-12);
+    EXPECT_NEAR(v->vertical_noise, w.vertical_noise, 1e-12);
+    EXPECT_NEAR(v->zero_velocity_noise, w.zero_velocity_noise, 1e-12);
+    EXPECT_NEAR(v->zero_rate_noise, w.zero_rate_noise, 1e-15);
+    EXPECT_EQ(v->odometer.enabled, w.odometer.enabled);
+    EXPECT_NEAR(v->odometer.rate_hz, w.odometer.rate_hz, 1e-9);
+    expect_near3(v->odometer.lever_arm_b, w.odometer.lever_arm_b, "vehicle.odometer.lever_arm");
+    EXPECT_NEAR(v->odometer.scale_factor_sigma, w.odometer.scale_factor_sigma, 1e-12);
+    EXPECT_NEAR(v->odometer.noise, w.odometer.noise, 1e-12);
+    EXPECT_NEAR(v->odometer.quantization, w.odometer.quantization, 1e-12);
+  }
+  const auto &a1 = s1.filter.aiding, &a2 = s2.filter.aiding;
+  EXPECT_EQ(a1.odometer, a2.odometer);
+  EXPECT_EQ(a1.nonholonomic, a2.nonholonomic);
+  EXPECT_EQ(a1.zero_velocity, a2.zero_velocity);
+  EXPECT_EQ(a1.zero_angular_rate, a2.zero_angular_rate);
+  EXPECT_NEAR(a1.rate_hz, a2.rate_hz, 1e-9);
+  EXPECT_EQ(a1.detection, a2.detection);
+  EXPECT_EQ(s1.filter.options.vehicle_states, s2.filter.options.vehicle_states);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EffectiveValues,
                          ::testing::Values("default.yaml", "default-15-random-walk.yaml", "free-inertial.yaml", "urban-canyon.yaml", "aircraft.yaml",
-                                           "uav-consumer.yaml"),
+                                           "uav-consumer.yaml", "car-odometer.yaml"),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.find('.'));
                            for (char& c : n)
