@@ -36,6 +36,7 @@ void check_sizes(const analysis::TrialRecord& r, const analysis::EnsembleLayout&
 struct Writer {
   std::byte* p;
   void words(const double* src, Eigen::Index n) {
+    if (n == 0) return;  // an empty block may have no storage (memcpy needs a non-null source)
     const auto bytes = static_cast<std::size_t>(n) * sizeof(double);
     std::memcpy(p, src, bytes);
     p += bytes;
@@ -45,6 +46,7 @@ struct Writer {
     p += sizeof v;
   }
   void ints(const std::int64_t* src, Eigen::Index n) {
+    if (n == 0) return;  // no events: the matrix has no storage
     const auto bytes = static_cast<std::size_t>(n) * sizeof(std::int64_t);
     std::memcpy(p, src, bytes);
     p += bytes;
@@ -54,6 +56,7 @@ struct Writer {
 struct Reader {
   const std::byte* p;
   void words(double* dst, Eigen::Index n) {
+    if (n == 0) return;
     const auto bytes = static_cast<std::size_t>(n) * sizeof(double);
     std::memcpy(dst, p, bytes);
     p += bytes;
@@ -65,6 +68,7 @@ struct Reader {
     return v;
   }
   void ints(std::int64_t* dst, Eigen::Index n) {
+    if (n == 0) return;
     const auto bytes = static_cast<std::size_t>(n) * sizeof(std::int64_t);
     std::memcpy(dst, p, bytes);
     p += bytes;
