@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "nav/aiding/land_vehicle.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/core/rotation.hpp"
 
@@ -41,7 +42,7 @@ VehicleErrors draw_vehicle_errors(const VehicleSpec& spec, Rng& rng) {
 
   VehicleErrors e;
   e.mounting = spec.mounting_value + spec.mounting_sigma.cwiseProduct(n);
-  e.C_b_v = nav::euler_to_dcm(e.mounting);  // same convention as C_b_n from roll, pitch, yaw
+  e.C_b_v = nav::mounting_dcm(e.mounting);
   e.odometer_scale_factor = spec.odometer.scale_factor_value + spec.odometer.scale_factor_sigma * n_s;
   return e;
 }

@@ -741,13 +741,7 @@ TEST(InsGnssFilter, NoHeapAllocationInPropagateAndUpdate) {
 #if !defined(NAVMC_COUNT_ALLOCATIONS)
   GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
 #else
-  // Self-check of the counter.
-  g_allocations.store(0);
-  g_counting.store(true);
-  void* volatile p = std::malloc(64);
-  g_counting.store(false);
-  std::free(p);
-  ASSERT_EQ(g_allocations.load(), 1);
+  ASSERT_EQ(allocations_of_one_malloc(), 1);  // the counter counts
   EXPECT_EQ((allocations_in_loop<15>(Discretization::first_order, Architecture::closed_loop, 10)), 0);
   EXPECT_EQ((allocations_in_loop<15>(Discretization::first_order, Architecture::open_loop, 1)), 0);
   EXPECT_EQ((allocations_in_loop<21>(Discretization::trapezoidal, Architecture::closed_loop, 5)), 0);

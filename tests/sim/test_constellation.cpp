@@ -603,13 +603,7 @@ TEST(GnssSky, NoHeapAllocationPerEpoch) {
   const Vector3d r_ea_e = nav::geodetic_to_ecef({45 * kDeg, 7 * kDeg, 200.0});
   nav::SatelliteSet all, vis;
   double sink = 0.0;
-  // Self-check of the counter.
-  g_allocations.store(0);
-  g_counting.store(true);
-  void* volatile probe = std::malloc(64);
-  g_counting.store(false);
-  std::free(probe);
-  ASSERT_EQ(g_allocations.load(), 1);
+  ASSERT_EQ(allocations_of_one_malloc(), 1);  // the counter counts
 
   g_allocations.store(0);
   g_counting.store(true);

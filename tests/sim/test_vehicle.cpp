@@ -377,13 +377,7 @@ TEST(VehicleAiding, NoHeapAllocationPerStep) {
   nav::ImuIncrement inc;
   inc.dv_ib_b = Vector3d(0.0, 0.0, -0.0981);
   double sink = 0.0;
-  // Self-check of the counter.
-  g_allocations.store(0);
-  g_counting.store(true);
-  void* volatile probe = std::malloc(64);
-  g_counting.store(false);
-  std::free(probe);
-  ASSERT_EQ(g_allocations.load(), 1);
+  ASSERT_EQ(allocations_of_one_malloc(), 1);  // the counter counts
 
   g_allocations.store(0);
   g_counting.store(true);

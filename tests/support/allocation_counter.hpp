@@ -30,4 +30,13 @@ extern "C" void* realloc(void* p, std::size_t n) noexcept {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
   return __libc_realloc(p, n);
 }
+/// The counter's self-check: the allocations it counts for one malloc (1 when it works).
+inline long allocations_of_one_malloc() {
+  g_allocations.store(0);
+  g_counting.store(true);
+  void* volatile probe = __builtin_malloc(64);
+  g_counting.store(false);
+  __builtin_free(probe);
+  return g_allocations.load();
+}
 #endif
