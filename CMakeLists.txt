@@ -43,7 +43,7 @@ endif()
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/navmc/version.hpp @ONLY)
 
 include(GNUInstallDirs)  # install destinations, used by nav/ and analysis/
-include(cmake/StateSizes.cmake)  # NAVMC_STATE_SIZES, one instantiation unit per size (nav/, engine/)
+include(cmake/StateSizes.cmake)  # NAVMC_STATE_CAPACITIES, one instantiation unit per capacity (nav/, engine/)
 # The rooms, in the order of their arrows (docs/ARCHITECTURE.md).
 add_subdirectory(nav)
 add_subdirectory(analysis)

@@ -6,12 +6,14 @@ add_library(navmc_engine
   scenario.cpp
   gnss_sky.cpp
   beliefs.cpp
+  step_loop.cpp
+  trial_sensors.cpp
   trial.cpp
   ensemble.cpp
   covariance.cpp
   replay.cpp
 )
-# The trial of each state size, one unit each (cmake/StateSizes.cmake).
+# The trial of each state capacity, one unit each (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_engine trial "engine/trial_impl.hpp"
   "template void navmc::engine::detail::run_trial_n<@N@>(const navmc::engine::TrialContext&, std::int64_t, navmc::analysis::TrialRecord&, const std::atomic<bool>*);")
 add_library(navmc::engine ALIAS navmc_engine)

@@ -159,8 +159,10 @@ Matrix3d ned_to_ecef_covariance(const Matrix3d& C_e_n, const Vector3d& var_ned) 
 template <int N>
 Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Matrix3d& C_e_n,
                                                const nav::StateLayout& L) {
+  nav::require_fits(L, N, "initial_covariance");
   using Cov = Eigen::Matrix<double, N, N>;
   Cov P = Cov::Zero();
+  for (int i = L.size; i < N; ++i) P(i, i) = 1.0;  // padding (nav/ins/error_state.hpp, capacities)
   P.template block<3, 3>(nav::ix::att, nav::ix::att) = ned_to_ecef_covariance(C_e_n, prior.attitude_ned);
   P.template block<3, 3>(nav::ix::vel, nav::ix::vel) = ned_to_ecef_covariance(C_e_n, prior.velocity_ned);
   P.template block<3, 3>(nav::ix::pos, nav::ix::pos) = ned_to_ecef_covariance(C_e_n, prior.position_ned);
@@ -191,7 +193,7 @@ Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, cons
 #define NAVMC_BELIEFS_INSTANTIATE(N)                                                                        \
   template Eigen::Matrix<double, N, N> initial_covariance<N>(const PriorVariances&, const Matrix3d&,      \
                                                              const nav::StateLayout&);
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_BELIEFS_INSTANTIATE)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_BELIEFS_INSTANTIATE)
 #undef NAVMC_BELIEFS_INSTANTIATE
 
 }  // namespace navmc::engine

@@ -85,16 +85,18 @@ nav::ImuNoiseModel imu_noise_model(const FilterSpec& f);
 /// C_e_n^T diag(var_ned) C_e_n.
 Eigen::Matrix3d ned_to_ecef_covariance(const Eigen::Matrix3d& C_e_n, const Eigen::Vector3d& var_ned);
 
-/// P0 of an N-state filter of layout L whose navigation errors are NED at C_e_n
-/// (diagonal in the sensor states, estimated and considered alike).
+/// P0 of a filter of capacity N and layout L whose navigation errors are NED
+/// at C_e_n (diagonal in the sensor states, estimated and considered alike;
+/// identity on the padding states [L.size, N)). Throws std::invalid_argument
+/// when L does not fit N.
 template <int N>
 Eigen::Matrix<double, N, N> initial_covariance(const PriorVariances& prior, const Eigen::Matrix3d& C_e_n,
-                                               const nav::StateLayout& L = nav::standard_layout(N));
+                                               const nav::StateLayout& L);
 
 #define NAVMC_BELIEFS_EXTERN(N)                                                                          \
   extern template Eigen::Matrix<double, N, N> initial_covariance<N>(const PriorVariances&, const Eigen::Matrix3d&, \
                                                                     const nav::StateLayout&);
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_BELIEFS_EXTERN)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_BELIEFS_EXTERN)
 #undef NAVMC_BELIEFS_EXTERN
 
 }  // namespace navmc::engine

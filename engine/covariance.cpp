@@ -8,6 +8,8 @@
 #include <Eigen/Cholesky>
 
 #include "engine/beliefs.hpp"
+#include "engine/capacity.hpp"
+#include "engine/step_loop.hpp"
 #include "engine/gnss_update.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
@@ -376,62 +378,10 @@ void check_covariance_scenario(const Scenario& s) {
 
 namespace {
 
-template <int N>
-CovarianceResult analyse(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& opt,
-                         const std::atomic<bool>* stop) {
-  constexpr int S_f = N - 9;
-  constexpr int n = kApplied + S_f;
-  const FilterBeliefs beliefs = [&] {
-    FilterBeliefs b = make_beliefs(s);
-    b.config.gate_threshold = 0.0;  // every fix is taken
-    return b;
-  }();
-  const nav::StateLayout Lf = nav::state_layout(beliefs.config);
-  const nav::NavState truth0 = truth.state(0);
-  const nav::Geodetic g0 = nav::ecef_to_geodetic(truth0.r_eb_e);
-  const Matrix3d C_e_n0 = nav::C_e_n(g0.latitude, g0.longitude);
-  nav::InsGnssFilter<N> filter(beliefs.config, truth0, initial_covariance<N>(beliefs.prior, C_e_n0, Lf),
-                               nav::ImuErrorEstimate{});
-  const double dt = 1.0 / s.imu.rate_hz;
-  const nav::Discretization method = beliefs.config.discretization;
-
-  // Filter sensor state j (index 9 + j) -> the truth state of the same term.
-  std::array<int, S_f> to_truth{};
-  auto map_block = [&](int f, int t, int len) {
-    if (f < 0) return;
-    for (int i = 0; i < len; ++i)
-      if (f + i - 9 >= 0 && f + i - 9 < S_f) to_truth[static_cast<std::size_t>(f + i - 9)] = t + i;
-  };
-  map_block(nav::ix::ba, nav::ix::ba, 3);
-  map_block(nav::ix::bg, nav::ix::bg, 3);
-  map_block(Lf.sa, kTruth.sa, 3);
-  map_block(Lf.sg, kTruth.sg, 3);
-  map_block(Lf.ma, kTruth.ma, 6);
-  map_block(Lf.mg, kTruth.mg, 6);
-  map_block(Lf.gg, kTruth.gg, 9);
-  map_block(Lf.gma, kTruth.gma, 3);
-  map_block(Lf.gmg, kTruth.gmg, 3);
-
-  // The truth's sensor dynamics (only the Gauss-Markov correlation times enter F).
-  nav::ImuNoiseModel truth_model;
-  if (s.imu.accel.bias_instability.correlation_time > 0.0)
-    truth_model.accel_bias_tau = s.imu.accel.bias_instability.correlation_time;
-  if (s.imu.gyro.bias_instability.correlation_time > 0.0)
-    truth_model.gyro_bias_tau = s.imu.gyro.bias_instability.correlation_time;
-  const double tau_c = s.gnss.correlated_position_error.correlation_time;
-  // The filter's sensor dynamics: constant (they depend on its correlation times only).
-  const Eigen::Matrix<double, S_f, 1> fs_f =
-      nav::error_dynamics_blocks<N>(nav::DynamicsAverages{}, beliefs.config.imu, beliefs.config.gravity_gradient, Lf).fs;
-
-  VectorXd mean0;
-  std::vector<Source> sources = build_sources(s, n, C_e_n0, beliefs.fuse_velocity, mean0);
-  CovarianceResult res;
-  res.state_size = N;
-  if (opt.budget)
-    for (const Source& x : sources) res.sources.push_back(x.name);
-  JointPropagation joint(n, std::move(sources), opt.budget, mean0);
-
-  // The quantities the trial records, and their rows.
+// The quantities the trial records (error_groups.hpp) for a filter of
+// layout Lf, and their rows as combinations of y (the joint state: truth
+// errors, correlated GNSS error, the filter's applied sensor estimate).
+std::vector<QuantityMap> quantity_maps(const nav::StateLayout& Lf) {
   std::vector<QuantityMap> maps;
   auto a_index = [](int filter_index) { return kApplied + filter_index - 9; };
   for (const ErrorGroupInfo& g : kErrorGroups) {
@@ -470,157 +420,251 @@ CovarianceResult analyse(const Scenario& s, const sim::Truth& truth, const Covar
     }
     maps.push_back(q);
   }
-  const std::int64_t steps = s.imu_steps();
-  const std::int64_t out_every = s.steps_per_output();
-  const std::int64_t gnss_every = s.gnss.enabled ? s.steps_per_gnss() : 0;
-  const int epochs = static_cast<int>(steps / out_every) + 1;
-  for (const QuantityMap& q : maps) {
-    CovarianceQuantity c;
-    c.group = q.group;
-    c.true_sigma = c.filter_sigma = c.mean = MatrixXd::Zero(epochs, q.dim);
-    c.budget.assign(joint.source_count(), MatrixXd::Zero(epochs, q.dim));
-    res.quantities.push_back(std::move(c));
-  }
-  for (auto& e : res.expected_nees) e = VectorXd::Zero(epochs);
+  return maps;
+}
 
-  nav::DynamicsAccumulator<kTruthStates> acc;
-  acc.reset();
-  Transition Phi;
-  Phi.B = MatrixXd::Zero(9, n - 9);
-  Phi.d = VectorXd::Ones(n - 9);
-  Phi.fs = VectorXd::Zero(n - 9);
-  MatrixXd Fns = MatrixXd::Zero(9, n - 9);
-  auto flush = [&] {
-    if (acc.steps() == 0) return;
-    const double T = acc.time();
-    const nav::NavState& ins = filter.ins();
-    const nav::DynamicsAverages avg = acc.mean(ins.r_eb_e, Matrix3d::Identity(), Matrix3d::Identity());
-    const nav::ErrorDynamicsBlocks<kTruthStates> Ft =
-        nav::error_dynamics_blocks<kTruthStates>(avg, truth_model, nav::GravityGradient::full, kTruth);
-    Phi.A = nav::structured_transition<kTruthStates>(Ft, T, method).nn;
-    // F of y: truth sensor columns, no c columns, minus the truth's column of each applied state.
-    Fns.leftCols(kTruthStates - 9) = Ft.Fns;
-    for (int j = 0; j < S_f; ++j) Fns.col(kApplied - 9 + j) = -Ft.Fns.col(to_truth[static_cast<std::size_t>(j)] - 9);
-    Phi.fs.head(kTruthStates - 9) = Ft.fs;
-    Phi.fs.segment<3>(kCorr - 9).setConstant(tau_c > 0.0 ? -1.0 / tau_c : 0.0);
-    Phi.fs.tail(S_f) = fs_f;
-    Phi.B = T * Fns;
-    if (method == nav::Discretization::trapezoidal) {  // + (F T)^2 / 2: Fnn Fns + Fns diag(fs)
-      MatrixXd G = Ft.Fnn * Fns;
-      G.noalias() += Fns * Phi.fs.asDiagonal();
-      Phi.B += (0.5 * T * T) * G;
+// The covariance analysis as a run of the step loop: the filter on the exact
+// increments of the truth (its gains are those of any trial to first
+// order), and beside it the joint truth/filter error system propagated with
+// the same transitions and updated with the filter's own gains.
+template <int N>
+class CovarianceRun {
+ public:
+  CovarianceRun(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& opt, int epochs,
+                CovarianceResult& res)
+      : s_(s), truth_(truth), res_(res), beliefs_(filter_beliefs(s)), Lf_(nav::state_layout(beliefs_.config)),
+        S_f_(Lf_.size - 9), n_(kApplied + S_f_), dt_(1.0 / s.imu.rate_hz), method_(beliefs_.config.discretization),
+        filter_(make_filter(truth, beliefs_, Lf_)), joint_(make_joint(opt)) {
+    // Filter sensor state j (index 9 + j) -> the truth state of the same term.
+    to_truth_.assign(static_cast<std::size_t>(S_f_), 0);
+    auto map_block = [&](int f, int t, int len) {
+      if (f < 0) return;
+      for (int i = 0; i < len; ++i)
+        if (f + i - 9 >= 0 && f + i - 9 < S_f_) to_truth_[static_cast<std::size_t>(f + i - 9)] = t + i;
+    };
+    map_block(nav::ix::ba, nav::ix::ba, 3);
+    map_block(nav::ix::bg, nav::ix::bg, 3);
+    map_block(Lf_.sa, kTruth.sa, 3);
+    map_block(Lf_.sg, kTruth.sg, 3);
+    map_block(Lf_.ma, kTruth.ma, 6);
+    map_block(Lf_.mg, kTruth.mg, 6);
+    map_block(Lf_.gg, kTruth.gg, 9);
+    map_block(Lf_.gma, kTruth.gma, 3);
+    map_block(Lf_.gmg, kTruth.gmg, 3);
+    // The truth's sensor dynamics (only the Gauss-Markov correlation times enter F).
+    if (s.imu.accel.bias_instability.correlation_time > 0.0)
+      truth_model_.accel_bias_tau = s.imu.accel.bias_instability.correlation_time;
+    if (s.imu.gyro.bias_instability.correlation_time > 0.0)
+      truth_model_.gyro_bias_tau = s.imu.gyro.bias_instability.correlation_time;
+    tau_c_ = s.gnss.correlated_position_error.correlation_time;
+    // The filter's sensor dynamics: constant (they depend on its correlation times only).
+    fs_f_ = nav::error_dynamics_blocks<N>(nav::DynamicsAverages{}, beliefs_.config.imu,
+                                          beliefs_.config.gravity_gradient, Lf_)
+                .fs.head(S_f_);
+    res.state_size = Lf_.size;
+    maps_ = quantity_maps(Lf_);
+    for (const QuantityMap& q : maps_) {
+      CovarianceQuantity c;
+      c.group = q.group;
+      c.true_sigma = c.filter_sigma = c.mean = MatrixXd::Zero(epochs, q.dim);
+      c.budget.assign(joint_.source_count(), MatrixXd::Zero(epochs, q.dim));
+      res.quantities.push_back(std::move(c));
     }
-    for (Eigen::Index i = 0; i < Phi.fs.size(); ++i) Phi.d(i) = Phi.fs(i) == 0.0 ? 1.0 : std::exp(Phi.fs(i) * T);
-    Phi.dd = Phi.d * Phi.d.transpose();
-    joint.predict(Phi, ins.C_b_e, T, method);
-    acc.reset();
-  };
+    for (auto& e : res.expected_nees) e = VectorXd::Zero(epochs);
+    acc_.reset();
+    Phi_.B = MatrixXd::Zero(9, n_ - 9);
+    Phi_.d = VectorXd::Ones(n_ - 9);
+    Phi_.fs = VectorXd::Zero(n_ - 9);
+    Fns_ = MatrixXd::Zero(9, n_ - 9);
+  }
 
-  MatrixXd GK, Hy;
-  auto update = [&](std::int64_t k) {
-    const nav::NavState T = truth.state(k);
-    const Vector3d w = truth.w_ib_b[static_cast<std::size_t>(k)];
-    const Vector3d r = sim::antenna_position(T, s.gnss.lever_arm_b);
-    const Vector3d v = sim::antenna_velocity(T, w, s.gnss.lever_arm_b);
-    filter.flush_covariance();
-    flush();
-    // The receiver's NED noise, resolved where the filter resolves its R (its
-    // own position, on the reference trajectory): the receiver resolves it at
-    // the antenna, |l| / R_earth ~ 2e-7 rad away, which a matched filter's
-    // covariance would otherwise see at 1e-7.
-    const nav::Geodetic ga = nav::ecef_to_geodetic(filter.solution().r_eb_e);
-    const Matrix3d C_n_e = nav::C_e_n(ga.latitude, ga.longitude).transpose();  // NED -> ECEF
-    (void)fuse_gnss_fix<N>(filter, beliefs, r, v);
-    const int m = filter.last_update_dim();
-    // The truth's measurement matrix on the 48-state layout, at the filter's INS.
-    const nav::NavState& ins = filter.ins();
-    const std::int64_t last = k > 0 ? k - 1 : 0;
-    const Vector3d f = truth.dv_ib_b[static_cast<std::size_t>(last)] / dt;
-    Eigen::Matrix<double, 6, kTruthStates> H48 = Eigen::Matrix<double, 6, kTruthStates>::Zero();
-    if (m == 6)
-      H48 = nav::position_velocity_measurement<kTruthStates>(ins, filter.corrected_angular_rate(), f,
-                                                             Matrix3d::Identity(), s.gnss.lever_arm_b, r, v,
-                                                             Eigen::Matrix<double, 6, 6>::Identity(), kTruth)
-                .H;
-    else
-      H48.topRows<3>() =
-          nav::position_measurement<kTruthStates>(ins, s.gnss.lever_arm_b, r, Matrix3d::Identity()).H;
-    Hy = MatrixXd::Zero(m, n);
-    Hy.leftCols(kTruthStates) = H48.topRows(m);
-    Hy.block(0, kCorr, 3, 3) = C_n_e;
-    for (int j = 0; j < S_f; ++j) Hy.col(kApplied + j) = -H48.topRows(m).col(to_truth[static_cast<std::size_t>(j)]);
-    const Eigen::Matrix<double, N, 6>& K = filter.last_gain();
-    GK = MatrixXd::Zero(n, m);
-    GK.topRows(9) = -K.template topRows<9>().leftCols(m);
-    GK.bottomRows(S_f) = K.template bottomRows<S_f>().leftCols(m);
-    joint.update(GK, Hy, C_n_e);
-    ++res.updates;
-  };
+  bool gnss_epoch(std::int64_t k, double, int, bool) {
+    update(k);
+    return true;
+  }
+  bool aid_epoch(std::int64_t, int, const AidsDue&, bool) { return true; }  // (check_covariance_scenario refuses aids)
+  bool statistics_epoch(std::int64_t k, int e) {
+    record(k, e);
+    return true;
+  }
+  bool imu_interval(std::int64_t k) {
+    const Matrix3d C_old = filter_.ins().C_b_e;
+    const nav::ImuIncrement inc = truth_.increment(k);
+    filter_.propagate(inc, dt_);
+    acc_.add(C_old, filter_.ins().C_b_e, inc.dv_ib_b / dt_, inc.dtheta_ib_b / dt_, dt_);
+    if (acc_.steps() >= beliefs_.config.covariance_interval) flush();
+    return false;
+  }
 
-  auto record = [&](std::int64_t k, int e) {
-    filter.flush_covariance();
-    flush();
-    res.time.push_back(static_cast<double>(k) * dt);
-    const nav::NavState T = truth.state(k);
-    const nav::Geodetic gt = nav::ecef_to_geodetic(T.r_eb_e);
-    const Matrix3d C_n_e = nav::C_e_n(gt.latitude, gt.longitude);  // ECEF -> NED, as the trial
-    const auto& P = filter.P();
-    const MatrixXd& Y = joint.total();
-    const VectorXd& mu = joint.mean();
-    for (std::size_t qi = 0; qi < maps.size(); ++qi) {
-      const QuantityMap& q = maps[qi];
-      CovarianceQuantity& out = res.quantities[qi];
-      for (int i = 0; i < q.dim; ++i) {
-        Terms o;
-        double pf = 0.0;
-        if (q.ned) {
-          for (int j = 0; j < 3; ++j) o.push_back({q.nav_block + j, C_n_e(i, j)});
-          pf = (C_n_e * P.template block<3, 3>(q.nav_block, q.nav_block) * C_n_e.transpose())(i, i);
-        } else {
-          o = q.body_rows[static_cast<std::size_t>(i)];
-          const auto [a, b] = q.filter_index[static_cast<std::size_t>(i)];
-          pf = P(a, a);
-          if (b >= 0) pf += P(b, b) + 2.0 * P(a, b);
-        }
-        out.filter_sigma(e, i) = std::sqrt(std::max(pf, 0.0));
-        out.true_sigma(e, i) = std::sqrt(std::max(JointPropagation::quadratic(Y, o), 0.0));
-        double m = 0.0;
-        for (const auto& [j, c] : o) m += c * mu(j);
-        out.mean(e, i) = m;
-        for (std::size_t si = 0; si < joint.source_count(); ++si) out.budget[si](e, i) = joint.source_variance(si, o);
+ private:
+  static FilterBeliefs filter_beliefs(const Scenario& s) {
+    FilterBeliefs b = make_beliefs(s);
+    b.config.gate_threshold = 0.0;  // every fix is taken
+    return b;
+  }
+  static nav::InsGnssFilter<N> make_filter(const sim::Truth& truth, const FilterBeliefs& b, const nav::StateLayout& L) {
+    const nav::NavState truth0 = truth.state(0);
+    const nav::Geodetic g0 = nav::ecef_to_geodetic(truth0.r_eb_e);
+    return nav::InsGnssFilter<N>(b.config, truth0,
+                                 initial_covariance<N>(b.prior, nav::C_e_n(g0.latitude, g0.longitude), L),
+                                 nav::ImuErrorEstimate{});
+  }
+  JointPropagation make_joint(const CovarianceOptions& opt) {
+    const nav::Geodetic g0 = nav::ecef_to_geodetic(truth_.state(0).r_eb_e);
+    VectorXd mean0;
+    std::vector<Source> sources =
+        build_sources(s_, n_, nav::C_e_n(g0.latitude, g0.longitude), beliefs_.fuse_velocity, mean0);
+    if (opt.budget)
+      for (const Source& x : sources) res_.sources.push_back(x.name);
+    return JointPropagation(n_, std::move(sources), opt.budget, mean0);
+  }
+
+  // The joint system over the block the filter's covariance propagation closed.
+  void flush();
+  // The GNSS fix at step k: the filter's update and the joint update with its gain.
+  void update(std::int64_t k);
+  // Epoch e of the result at step k.
+  void record(std::int64_t k, int e);
+
+  const Scenario& s_;
+  const sim::Truth& truth_;
+  CovarianceResult& res_;
+  FilterBeliefs beliefs_;
+  nav::StateLayout Lf_;
+  int S_f_;  // the filter's sensor (and clock, vehicle, consider) states [-]
+  int n_;    // states of the joint system y [-]
+  double dt_;
+  nav::Discretization method_;
+  nav::InsGnssFilter<N> filter_;
+  JointPropagation joint_;
+  std::vector<int> to_truth_;
+  nav::ImuNoiseModel truth_model_;
+  double tau_c_ = 0.0;
+  VectorXd fs_f_;
+  std::vector<QuantityMap> maps_;
+  nav::DynamicsAccumulator<kTruthStates> acc_;
+  Transition Phi_;
+  MatrixXd Fns_, GK_, Hy_;
+};
+
+template <int N>
+void CovarianceRun<N>::flush() {
+  if (acc_.steps() == 0) return;
+  const double T = acc_.time();
+  const nav::NavState& ins = filter_.ins();
+  const nav::DynamicsAverages avg = acc_.mean(ins.r_eb_e, Matrix3d::Identity(), Matrix3d::Identity());
+  const nav::ErrorDynamicsBlocks<kTruthStates> Ft =
+      nav::error_dynamics_blocks<kTruthStates>(avg, truth_model_, nav::GravityGradient::full, kTruth);
+  Phi_.A = nav::structured_transition<kTruthStates>(Ft, T, method_).nn;
+  // F of y: truth sensor columns, no c columns, minus the truth's column of each applied state.
+  Fns_.leftCols(kTruthStates - 9) = Ft.Fns;
+  for (int j = 0; j < S_f_; ++j) Fns_.col(kApplied - 9 + j) = -Ft.Fns.col(to_truth_[static_cast<std::size_t>(j)] - 9);
+  Phi_.fs.head(kTruthStates - 9) = Ft.fs;
+  Phi_.fs.segment<3>(kCorr - 9).setConstant(tau_c_ > 0.0 ? -1.0 / tau_c_ : 0.0);
+  Phi_.fs.tail(S_f_) = fs_f_;
+  Phi_.B = T * Fns_;
+  if (method_ == nav::Discretization::trapezoidal) {  // + (F T)^2 / 2: Fnn Fns + Fns diag(fs)
+    MatrixXd G = Ft.Fnn * Fns_;
+    G.noalias() += Fns_ * Phi_.fs.asDiagonal();
+    Phi_.B += (0.5 * T * T) * G;
+  }
+  for (Eigen::Index i = 0; i < Phi_.fs.size(); ++i) Phi_.d(i) = Phi_.fs(i) == 0.0 ? 1.0 : std::exp(Phi_.fs(i) * T);
+  Phi_.dd = Phi_.d * Phi_.d.transpose();
+  joint_.predict(Phi_, ins.C_b_e, T, method_);
+  acc_.reset();
+}
+
+template <int N>
+void CovarianceRun<N>::update(std::int64_t k) {
+  const nav::NavState T = truth_.state(k);
+  const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
+  const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);
+  const Vector3d v = sim::antenna_velocity(T, w, s_.gnss.lever_arm_b);
+  filter_.flush_covariance();
+  flush();
+  // The receiver's NED noise, resolved where the filter resolves its R (its
+  // own position, on the reference trajectory): the receiver resolves it at
+  // the antenna, |l| / R_earth ~ 2e-7 rad away, which a matched filter's
+  // covariance would otherwise see at 1e-7.
+  const nav::Geodetic ga = nav::ecef_to_geodetic(filter_.solution().r_eb_e);
+  const Matrix3d C_n_e = nav::C_e_n(ga.latitude, ga.longitude).transpose();  // NED -> ECEF
+  (void)fuse_gnss_fix<N>(filter_, beliefs_, r, v);
+  const int m = filter_.last_update_dim();
+  // The truth's measurement matrix on the 48-state layout, at the filter's INS.
+  const nav::NavState& ins = filter_.ins();
+  const std::int64_t last = k > 0 ? k - 1 : 0;
+  const Vector3d f = truth_.dv_ib_b[static_cast<std::size_t>(last)] / dt_;
+  Eigen::Matrix<double, 6, kTruthStates> H48 = Eigen::Matrix<double, 6, kTruthStates>::Zero();
+  if (m == 6)
+    H48 = nav::position_velocity_measurement<kTruthStates>(ins, filter_.corrected_angular_rate(), f,
+                                                           Matrix3d::Identity(), s_.gnss.lever_arm_b, r, v,
+                                                           Eigen::Matrix<double, 6, 6>::Identity(), kTruth)
+              .H;
+  else
+    H48.topRows<3>() = nav::position_measurement<kTruthStates>(ins, s_.gnss.lever_arm_b, r, Matrix3d::Identity()).H;
+  Hy_ = MatrixXd::Zero(m, n_);
+  Hy_.leftCols(kTruthStates) = H48.topRows(m);
+  Hy_.block(0, kCorr, 3, 3) = C_n_e;
+  for (int j = 0; j < S_f_; ++j) Hy_.col(kApplied + j) = -H48.topRows(m).col(to_truth_[static_cast<std::size_t>(j)]);
+  const Eigen::Matrix<double, N, 6>& K = filter_.last_gain();
+  GK_ = MatrixXd::Zero(n_, m);
+  GK_.topRows(9) = -K.template topRows<9>().leftCols(m);
+  GK_.bottomRows(S_f_) = K.middleRows(9, S_f_).leftCols(m);  // (rows beyond the layout: the capacity's padding)
+  joint_.update(GK_, Hy_, C_n_e);
+  ++res_.updates;
+}
+
+template <int N>
+void CovarianceRun<N>::record(std::int64_t k, int e) {
+  filter_.flush_covariance();
+  flush();
+  res_.time.push_back(static_cast<double>(k) * dt_);
+  const nav::NavState T = truth_.state(k);
+  const nav::Geodetic gt = nav::ecef_to_geodetic(T.r_eb_e);
+  const Matrix3d C_n_e = nav::C_e_n(gt.latitude, gt.longitude);  // ECEF -> NED, as the trial
+  const auto& P = filter_.P();
+  const MatrixXd& Y = joint_.total();
+  const VectorXd& mu = joint_.mean();
+  for (std::size_t qi = 0; qi < maps_.size(); ++qi) {
+    const QuantityMap& q = maps_[qi];
+    CovarianceQuantity& out = res_.quantities[qi];
+    for (int i = 0; i < q.dim; ++i) {
+      Terms o;
+      double pf = 0.0;
+      if (q.ned) {
+        for (int j = 0; j < 3; ++j) o.push_back({q.nav_block + j, C_n_e(i, j)});
+        pf = (C_n_e * P.template block<3, 3>(q.nav_block, q.nav_block) * C_n_e.transpose())(i, i);
+      } else {
+        o = q.body_rows[static_cast<std::size_t>(i)];
+        const auto [a, b] = q.filter_index[static_cast<std::size_t>(i)];
+        pf = P(a, a);
+        if (b >= 0) pf += P(b, b) + 2.0 * P(a, b);
       }
+      out.filter_sigma(e, i) = std::sqrt(std::max(pf, 0.0));
+      out.true_sigma(e, i) = std::sqrt(std::max(JointPropagation::quadratic(Y, o), 0.0));
+      double mean = 0.0;
+      for (const auto& [j, c] : o) mean += c * mu(j);
+      out.mean(e, i) = mean;
+      for (std::size_t si = 0; si < joint_.source_count(); ++si) out.budget[si](e, i) = joint_.source_variance(si, o);
     }
-    // Expected NEES of each navigation block: trace(P_f^-1 (Y + mu mu^T)), frame-invariant (ECEF).
-    const int blocks[3] = {nav::ix::pos, nav::ix::vel, nav::ix::att};
-    for (int b = 0; b < 3; ++b) {
-      const int i0 = blocks[b];
-      const Matrix3d E = Y.block<3, 3>(i0, i0) + mu.segment<3>(i0) * mu.segment<3>(i0).transpose();
-      const Matrix3d Pf = P.template block<3, 3>(i0, i0);
-      res.expected_nees[static_cast<std::size_t>(b)](e) = Pf.llt().solve(E).trace();
-    }
-  };
-
-  int epoch = 0;
-  std::int64_t next_gnss = gnss_every, next_out = 0;
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    if (stop && k % 256 == 0 && stop->load(std::memory_order_relaxed)) {
-      res.interrupted = true;
-      return res;
-    }
-    const double t = static_cast<double>(k) * dt;
-    const bool output_epoch = k == next_out;
-    if (output_epoch) next_out += out_every;
-    const bool gnss_epoch = gnss_every > 0 && k == next_gnss;
-    if (gnss_epoch) next_gnss += gnss_every;
-    if (gnss_epoch && !s.gnss.in_outage(t)) update(k);
-    if (output_epoch && epoch < epochs) record(k, epoch++);
-    if (k == steps) break;
-    const Matrix3d C_old = filter.ins().C_b_e;
-    const nav::ImuIncrement inc = truth.increment(k);
-    filter.propagate(inc, dt);
-    acc.add(C_old, filter.ins().C_b_e, inc.dv_ib_b / dt, inc.dtheta_ib_b / dt, dt);
-    if (acc.steps() >= beliefs.config.covariance_interval) flush();
   }
+  // Expected NEES of each navigation block: trace(P_f^-1 (Y + mu mu^T)), frame-invariant (ECEF).
+  const int blocks[3] = {nav::ix::pos, nav::ix::vel, nav::ix::att};
+  for (int b = 0; b < 3; ++b) {
+    const int i0 = blocks[b];
+    const Matrix3d E = Y.block<3, 3>(i0, i0) + mu.segment<3>(i0) * mu.segment<3>(i0).transpose();
+    const Matrix3d Pf = P.template block<3, 3>(i0, i0);
+    res_.expected_nees[static_cast<std::size_t>(b)](e) = Pf.llt().solve(E).trace();
+  }
+}
+
+template <int N>
+CovarianceResult analyse(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& opt,
+                         const std::atomic<bool>* stop) {
+  CovarianceResult res;
+  const Schedule schedule = scenario_schedule(s);
+  CovarianceRun<N> run(s, truth, opt, schedule.epochs, res);
+  if (run_schedule(schedule, run, stop).end == LoopEnd::stopped) res.interrupted = true;
   return res;
 }
 
@@ -629,16 +673,8 @@ CovarianceResult analyse(const Scenario& s, const sim::Truth& truth, const Covar
 CovarianceResult covariance_analysis(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& o,
                                      const std::atomic<bool>* stop) {
   check_covariance_scenario(s);
-  switch (nav::state_layout(s.filter.options).size) {
-#define NAVMC_COVARIANCE_CASE(N) \
-  case N:                        \
-    return analyse<N>(s, truth, o, stop);
-    NAVMC_FOR_EACH_LOOSE_STATE_SIZE(NAVMC_COVARIANCE_CASE)
-#undef NAVMC_COVARIANCE_CASE
-    default:
-      throw std::logic_error("covariance_analysis: no filter of " +
-                             std::to_string(nav::state_layout(s.filter.options).size) + " states");
-  }
+  return with_capacity(nav::state_layout(s.filter.options).size,
+                       [&](auto N) { return analyse<N()>(s, truth, o, stop); });
 }
 
 }  // namespace navmc::engine

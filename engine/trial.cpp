@@ -4,12 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "engine/capacity.hpp"
 #include "engine/error_groups.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 
 namespace navmc::engine {
 namespace detail {
-// Defined in engine/trial_impl.hpp, instantiated once per state size in the
+// Defined in engine/trial_impl.hpp, instantiated once per capacity in the
 // units engine/CMakeLists.txt generates.
 template <int N>
 void run_trial_n(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
@@ -30,7 +31,8 @@ nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& 
 }
 
 TrialContext::TrialContext(const Scenario& s, const sim::Truth& t)
-    : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)), sky(make_gnss_sky(s, t)),
+    : scenario(s), truth(t), beliefs(make_beliefs(s)), layout(make_layout(s)), schedule(scenario_schedule(s)),
+      sky(make_gnss_sky(s, t)),
       stationary(s.filter.aiding.stationary_updates() && s.filter.aiding.detection == StationaryDetection::scenario
                      ? sim::stationary_intervals(t)
                      : std::vector<sim::StationaryInterval>{}) {}
@@ -67,17 +69,8 @@ analysis::EnsembleLayout make_layout(const Scenario& s) {
 
 void run_trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
                const std::atomic<bool>* stop) {
-  switch (nav::state_layout(ctx.scenario.filter.options).size) {
-#define NAVMC_TRIAL_CASE(N)                   \
-  case N:                                     \
-    detail::run_trial_n<N>(ctx, trial, rec, stop);    \
-    break;
-    NAVMC_FOR_EACH_STATE_SIZE(NAVMC_TRIAL_CASE)
-#undef NAVMC_TRIAL_CASE
-    default:
-      throw std::logic_error("run_trial: no filter of " +
-                             std::to_string(nav::state_layout(ctx.scenario.filter.options).size) + " states");
-  }
+  with_capacity(nav::state_layout(ctx.scenario.filter.options).size,
+                [&](auto N) { detail::run_trial_n<N()>(ctx, trial, rec, stop); });
 }
 
 void run_trial(const Scenario& s, const sim::Truth& truth, std::int64_t trial, analysis::TrialRecord& rec,

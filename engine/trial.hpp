@@ -14,6 +14,7 @@
 #include "analysis/metrics/ensemble.hpp"
 #include "engine/beliefs.hpp"
 #include "engine/gnss_sky.hpp"
+#include "engine/step_loop.hpp"
 #include "engine/scenario.hpp"
 #include "sim/random/rng.hpp"
 #include "sim/trajectory/truth.hpp"
@@ -33,6 +34,7 @@ struct TrialContext {
   const sim::Truth& truth;
   FilterBeliefs beliefs;
   analysis::EnsembleLayout layout;
+  Schedule schedule;  // when each event falls (step_loop.hpp)
   GnssSky sky;  // the satellites each GNSS epoch sees (empty unless gnss.solution: least_squares)
   std::vector<sim::StationaryInterval> stationary;  // the truth's stationary periods (ZUPT / ZARU, detection: scenario)
 };

@@ -1,7 +1,10 @@
-// One trial of an N-state filter (Trial<N>), included only by the per-size
-// instantiation units that engine/CMakeLists.txt generates (one
-// run_trial_n<N> each, so that the ten state sizes compile in parallel) and
-// by nothing else: engine/trial.hpp is the interface.
+// One trial of a filter of state capacity N (Trial<N>; nav/ins/error_state.hpp,
+// capacities), included only by the per-capacity instantiation units that
+// engine/CMakeLists.txt generates (one run_trial_n<N> each, so that they
+// compile in parallel) and by nothing else: engine/trial.hpp is the
+// interface. The trial's measurements come from its TrialSensors
+// (trial_sensors.hpp), its schedule of events from the one step loop
+// (step_loop.hpp); this file says what the trial does at each event.
 #pragma once
 
 #include "engine/trial.hpp"
@@ -20,6 +23,8 @@
 #include "analysis/metrics/chi_square.hpp"
 #include "engine/error_groups.hpp"
 #include "engine/gnss_update.hpp"
+#include "engine/step_loop.hpp"
+#include "engine/trial_sensors.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 #include "nav/filter/kalman.hpp"
@@ -79,15 +84,6 @@ inline bool epoch_finite(const analysis::TrialRecord& rec, int k) {
   return true;
 }
 
-// Three normals in order x, y, z (a constructor's arguments have no order).
-inline Vector3d normal3(sim::Rng& rng) {
-  Vector3d n;
-  n.x() = rng.normal();
-  n.y() = rng.normal();
-  n.z() = rng.normal();
-  return n;
-}
-
 // One trial of an N-state filter, in the order of its steps.
 template <int N>
 class Trial {
@@ -98,22 +94,9 @@ class Trial {
 
   Trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec)
       : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), stationary_(ctx.stationary),
-        rec_(rec),
-        // Random streams of this trial: fixed by (seed, trial, stream) only.
-        rng_init_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::initial_errors),
-        rng_imu_const_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_turn_on),
-        rng_imu_run_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::imu_in_run),
-        rng_gnss_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_noise),
-        rng_sat_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::gnss_satellites),
-        rng_vehicle_(s_.seed, static_cast<std::uint64_t>(trial), sim::stream::vehicle),
-        rng_constraint_(rng_vehicle_.substream(sim::vehicle_sub::constraint)),
-        rng_stationary_(rng_vehicle_.substream(sim::vehicle_sub::stationary)),
-        imu_(s_.imu, sim::draw_imu_errors(s_.imu, rng_imu_const_), 1.0 / s_.imu.rate_hz, rng_imu_run_),
-        gnss_(s_.gnss, rng_gnss_),
-        sat_rx_(s_.gnss, s_.filter.model_gnss.ranging, rng_sat_),
-        vehicle_(sim::draw_vehicle_errors(s_.vehicle, rng_vehicle_)),
-        odometer_(s_.vehicle.odometer, vehicle_.odometer_scale_factor, rng_vehicle_),
-        detector_(s_.filter.aiding.detector),
+        schedule_(ctx.schedule), rec_(rec), sensors_(s_, truth_, trial), detector_(s_.filter.aiding.detector),
+        detect_imu_(s_.filter.aiding.stationary_updates() &&
+                    s_.filter.aiding.detection == StationaryDetection::imu),
         filter_(make_filter()) {
     rec_.reset();
     rec_.trial = static_cast<int>(trial);
@@ -124,12 +107,17 @@ class Trial {
 
   void run(const std::atomic<bool>* stop);
 
+  // The events of the step loop (step_loop.hpp); false: the trial diverged.
+  bool gnss_epoch(std::int64_t k, double t, int j, bool statistics_epoch);
+  bool aid_epoch(std::int64_t k, int epoch, const AidsDue& due, bool statistics_epoch);
+  bool statistics_epoch(std::int64_t k, int epoch) { return record_epoch(k, epoch); }
+  bool imu_interval(std::int64_t k);
+
  private:
   Filter make_filter() {
-    const nav::NavState truth0 = truth_.state(0);
-    const nav::Geodetic g0 = nav::ecef_to_geodetic(truth0.r_eb_e);
+    const nav::Geodetic g0 = nav::ecef_to_geodetic(truth_.state(0).r_eb_e);
     const Matrix3d C_e_n0 = nav::C_e_n(g0.latitude, g0.longitude);
-    return Filter(beliefs_.config, draw_initial_ins(s_.initial_errors, truth0, C_e_n0, rng_init_),
+    return Filter(beliefs_.config, sensors_.initial_ins(),
                   initial_covariance<N>(beliefs_.prior, C_e_n0, nav::state_layout(beliefs_.config)),
                   nav::ImuErrorEstimate{});
   }
@@ -153,7 +141,7 @@ class Trial {
   // The land-vehicle aids due at step k (after the GNSS update, before the
   // statistics); `detected`: the IMU stationarity detector closed a
   // stationary window with the last increment.
-  void aid_updates(std::int64_t k, int epoch, bool odometer_epoch, bool aiding_epoch, bool detected);
+  void aid_updates(std::int64_t k, int epoch, const AidsDue& due);
   // The truth is stationary at t (detection: scenario), by a cursor over ctx.stationary.
   bool truth_stationary(double t);
   void count(Aid a, int epoch, const nav::UpdateResult& r) {
@@ -164,15 +152,11 @@ class Trial {
   const FilterBeliefs& beliefs_;
   const GnssSky& sky_;
   const std::vector<sim::StationaryInterval>& stationary_;
+  const Schedule& schedule_;
   analysis::TrialRecord& rec_;
-  sim::Rng rng_init_, rng_imu_const_, rng_imu_run_, rng_gnss_, rng_sat_;
-  sim::Rng rng_vehicle_, rng_constraint_, rng_stationary_;
-  sim::ImuSensor imu_;
-  sim::GnssReceiver gnss_;
-  sim::SatelliteFixReceiver sat_rx_;
-  sim::VehicleErrors vehicle_;
-  sim::Odometer odometer_;
+  TrialSensors sensors_;
   nav::StationarityDetector detector_;
+  bool detect_imu_;
   std::size_t stationary_cursor_ = 0;
   double last_odometer_speed_ = 0.0;  // the last odometer output [m/s] (IMU stationarity detection)
   nav::SatelliteSet visible_;                                // this epoch's satellites (no heap per epoch)
@@ -184,93 +168,43 @@ class Trial {
 
 template <int N>
 void Trial<N>::run(const std::atomic<bool>* stop) {
-  const double dt = 1.0 / s_.imu.rate_hz;
-  const std::int64_t steps = s_.imu_steps();
-  const std::int64_t out_every = s_.steps_per_output();
-  const std::int64_t gnss_every = s_.gnss.enabled ? s_.steps_per_gnss() : 0;
-  const int epochs = static_cast<int>(rec_.error.front().rows());
-  int epoch = 0;
-  int gnss_epoch_index = 0;  // j of the GNSS epoch at next_gnss (GnssSky order)
-  // The next GNSS and statistics steps (counters: no integer division per IMU step).
-  std::int64_t next_gnss = gnss_every, next_out = 0;
-  // Land-vehicle aids: the odometer at its rate, NHC (and ZUPT / ZARU with
-  // scenario detection) at the aiding rate, from the first interval on.
-  const AidingSpec& aid = s_.filter.aiding;
-  const std::int64_t odometer_every = aid.odometer ? s_.steps_per_odometer() : 0;
-  const std::int64_t aiding_every =
-      aid.nonholonomic || (aid.stationary_updates() && aid.detection == StationaryDetection::scenario)
-          ? s_.steps_per_aiding()
-          : 0;
-  const bool detect_imu = aid.stationary_updates() && aid.detection == StationaryDetection::imu;
-  std::int64_t next_odometer = odometer_every, next_aiding = aiding_every;
-  bool detected = false;  // the last increment closed a stationary window
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    // Stop promptly on SIGINT even when statistics epochs are far apart
-    // (every 256 IMU steps: well under a millisecond of work).
-    if (stop && k % 256 == 0 && stop->load(std::memory_order_relaxed)) {
-      rec_.mark_diverged(kTrialAborted);
-      return;
-    }
-    const double t = static_cast<double>(k) * dt;
-    const bool output_epoch = k == next_out;  // k % out_every == 0
-    if (output_epoch) next_out += out_every;
-    const bool statistics_epoch = output_epoch && epoch < epochs;
-    // 1. GNSS update at this step.
-    const bool gnss_epoch = gnss_every > 0 && k == next_gnss;  // k % gnss_every == 0, k > 0
-    const int j = gnss_epoch_index;
-    if (gnss_epoch) {
-      next_gnss += gnss_every;
-      ++gnss_epoch_index;
-    }
-    if (gnss_epoch && !s_.gnss.in_outage(t)) {
-      const std::optional<double> fused = gnss_update(k, t, j);
-      const double nis = fused ? *fused : 0.0;
-      if (rec_.nis_count < rec_.nis.size())
-        rec_.add_nis(t, fused ? nis : std::numeric_limits<double>::quiet_NaN());
-      // (a statistics epoch at this step checks the same P below, and shares its factor with the NEES)
-      if (!std::isfinite(nis) || (!statistics_epoch && !filter_healthy(filter_))) {
-        rec_.mark_diverged(epoch);
-        break;
-      }
-    }
-    // 2. Land-vehicle aids at this step.
-    const bool odometer_epoch = odometer_every > 0 && k == next_odometer;
-    if (odometer_epoch) next_odometer += odometer_every;
-    const bool aiding_epoch = aiding_every > 0 && k == next_aiding;
-    if (aiding_epoch) next_aiding += aiding_every;
-    if (odometer_epoch || aiding_epoch || detected) {
-      aid_updates(k, epoch, odometer_epoch, aiding_epoch, detected);
-      detected = false;
-      if (!statistics_epoch && !filter_healthy(filter_)) {
-        rec_.mark_diverged(epoch);
-        break;
-      }
-    }
-    // 3. Statistics epoch.
-    if (statistics_epoch) {
-      if (stop && stop->load(std::memory_order_relaxed)) {
-        rec_.mark_diverged(kTrialAborted);
-        return;
-      }
-      if (!record_epoch(k, epoch)) {
-        rec_.mark_diverged(epoch);
-        break;
-      }
-      ++epoch;
-    }
-    if (k == steps) break;
-    // 4. Propagate over [t_k, t_k+1] with the corrupted increments.
-    const nav::ImuIncrement measured = imu_.measure(truth_.increment(k));
-    if (detect_imu && detector_.add(measured, dt)) detected = detector_.stationary();
-    filter_.propagate(measured, dt);
+  const LoopResult r = run_schedule(schedule_, *this, stop);
+  if (r.end == LoopEnd::stopped) {
+    rec_.mark_diverged(kTrialAborted);
+    return;
   }
+  if (r.end == LoopEnd::diverged) rec_.mark_diverged(r.epochs);
   rec_.rejected_updates = filter_.rejected_updates();
-  rec_.saturated_samples = imu_.saturated_samples();
+  rec_.saturated_samples = sensors_.imu_sensor().saturated_samples();
+}
+
+template <int N>
+bool Trial<N>::gnss_epoch(std::int64_t k, double t, int j, bool statistics_epoch) {
+  const std::optional<double> fused = gnss_update(k, t, j);
+  const double nis = fused ? *fused : 0.0;
+  if (rec_.nis_count < rec_.nis.size()) rec_.add_nis(t, fused ? nis : std::numeric_limits<double>::quiet_NaN());
+  // (a statistics epoch at this step checks the same P, and shares its factor with the NEES)
+  return std::isfinite(nis) && (statistics_epoch || filter_healthy(filter_));
+}
+
+template <int N>
+bool Trial<N>::aid_epoch(std::int64_t k, int epoch, const AidsDue& due, bool statistics_epoch) {
+  aid_updates(k, epoch, due);
+  return statistics_epoch || filter_healthy(filter_);
+}
+
+template <int N>
+bool Trial<N>::imu_interval(std::int64_t k) {
+  const double dt = schedule_.dt;
+  const nav::ImuIncrement measured = sensors_.imu(k);
+  bool detected = false;  // the increment closed a stationary window
+  if (detect_imu_ && detector_.add(measured, dt)) detected = detector_.stationary();
+  filter_.propagate(measured, dt);
+  return detected;
 }
 
 template <int N>
 std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
-  const Vector3d& w_ib_b = truth_.w_ib_b[static_cast<std::size_t>(k)];
   if (filter_.layout().clk >= 0) {
     // Tight coupling: the pseudorange, then the range rate, of every visible
     // satellite, one scalar update each (own gate), with the variances the
@@ -280,7 +214,7 @@ std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
     // tail probability, -2 ln Q_m(NIS), so that every epoch has kTightNisDof.
     sky_.visible(j, visible_, elevations_);
     if (visible_.count == 0) return std::nullopt;
-    const nav::RangingMeasurements& z = sat_rx_.measure_ranges(t, truth_.state(k), w_ib_b, visible_, elevations_);
+    const nav::RangingMeasurements& z = sensors_.ranges(k, t, visible_, elevations_);
     const sim::RangingErrorSpec& believed = s_.filter.model_gnss.ranging;
     const double var_rate = sim::pseudo_range_rate_variance(believed);
     for (int i = 0; i < visible_.count; ++i) {
@@ -295,10 +229,10 @@ std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
   if (s_.gnss.uses_satellites()) {
     sky_.visible(j, visible_, elevations_);
     sim::GnssFix fix;
-    if (!sat_rx_.measure(t, truth_.state(k), w_ib_b, visible_, elevations_, fix)) return std::nullopt;
+    if (!sensors_.satellite_fix(k, t, visible_, elevations_, fix)) return std::nullopt;
     return fuse_receiver_fix<N>(filter_, beliefs_, fix).nis;
   }
-  const sim::GnssFix fix = gnss_.measure(t, truth_.state(k), w_ib_b);
+  const sim::GnssFix fix = sensors_.fix(k, t);
   return fuse_gnss_fix<N>(filter_, beliefs_, fix.r_ea_e, fix.v_ea_e).nis;
 }
 
@@ -316,41 +250,30 @@ bool Trial<N>::truth_stationary(double t) {
 // noise; ZUPT and ZARU, white noise around zero (an assertion: a false
 // stationary detection shows in the filter, it is not hidden by the truth).
 template <int N>
-void Trial<N>::aid_updates(std::int64_t k, int epoch, bool odometer_epoch, bool aiding_epoch, bool detected) {
+void Trial<N>::aid_updates(std::int64_t k, int epoch, const AidsDue& due) {
   const AidingSpec& aid = s_.filter.aiding;
-  const sim::VehicleSpec& veh = s_.vehicle;
   const AidingVariances& R = beliefs_.aiding;
-  const auto uk = static_cast<std::size_t>(k);
-  const bool wheel = (odometer_epoch && aid.odometer) || (aiding_epoch && aid.nonholonomic);
+  const bool odometer_epoch = due.odometer && aid.odometer;
+  const bool nhc_epoch = due.aiding && aid.nonholonomic;
   Vector3d u_v = Vector3d::Zero();
-  if (wheel)
-    u_v = nav::wheel_velocity_v(truth_.state(k), truth_.w_ib_b[uk], veh.odometer.lever_arm_b, vehicle_.C_b_v);
-  if (odometer_epoch && aid.odometer) {
-    const double z = odometer_.measure(u_v.x(), 1.0 / veh.odometer.rate_hz);
+  if (odometer_epoch || nhc_epoch) u_v = sensors_.wheel_velocity_v(k);
+  if (odometer_epoch) {
+    const double z = sensors_.odometer(u_v.x());
     last_odometer_speed_ = z;
     count(Aid::odometer, epoch, filter_.update_odometer(z, R.odometer));
   }
-  if (aiding_epoch && aid.nonholonomic) {
-    const Eigen::Vector2d z(u_v.y() + veh.lateral_noise * rng_constraint_.normal(),
-                            u_v.z() + veh.vertical_noise * rng_constraint_.normal());
-    count(Aid::nonholonomic, epoch, filter_.update_nonholonomic(z, R.nonholonomic.asDiagonal()));
-  }
+  if (nhc_epoch) count(Aid::nonholonomic, epoch, filter_.update_nonholonomic(sensors_.nonholonomic(u_v), R.nonholonomic.asDiagonal()));
   // IMU detection: a car cruising at constant velocity without vibration
   // passes the IMU test too, so with the odometer aid the window also needs
   // the last odometer speed within 3 sigma (the filter's belief) of zero.
   const bool wheels_still = !aid.odometer || std::abs(last_odometer_speed_) <= 3.0 * std::sqrt(R.odometer);
   const bool stationary = aid.detection == StationaryDetection::imu
-                              ? detected && wheels_still
-                              : aiding_epoch && truth_stationary(truth_.time(k));
+                              ? due.detected && wheels_still
+                              : due.aiding && truth_stationary(truth_.time(k));
   if (!stationary) return;
-  if (aid.zero_velocity) {
-    const Vector3d z = veh.zero_velocity_noise * normal3(rng_stationary_);
-    count(Aid::zero_velocity, epoch, filter_.update_zero_velocity(z, R.zero_velocity));
-  }
-  if (aid.zero_angular_rate) {
-    const Vector3d z = veh.zero_rate_noise * normal3(rng_stationary_);
-    count(Aid::zero_angular_rate, epoch, filter_.update_zero_angular_rate(z, R.zero_angular_rate));
-  }
+  if (aid.zero_velocity) count(Aid::zero_velocity, epoch, filter_.update_zero_velocity(sensors_.zero_velocity(), R.zero_velocity));
+  if (aid.zero_angular_rate)
+    count(Aid::zero_angular_rate, epoch, filter_.update_zero_angular_rate(sensors_.zero_angular_rate(), R.zero_angular_rate));
 }
 
 template <int N>
@@ -400,21 +323,22 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   // (considered states: their estimate is the applied one, zero).
   const nav::StateLayout& L = filter_.layout();
   const nav::ImuErrorEstimate est = filter_.sensor_estimate();
-  const sim::ImuErrors& te = imu_.errors();
+  const sim::ImuSensor& imu = sensors_.imu_sensor();
+  const sim::ImuErrors& te = imu.errors();
   StateVector eps = StateVector::Zero();  // x^ - x_true, filter state convention
   eps.template segment<9>(0) = -e;
   if (L.gma >= 0) {  // the bias state carries all but the Gauss-Markov part
-    eps.template segment<3>(nav::ix::ba) = est.b_a - (imu_.accel_bias() - imu_.accel_gm_bias());
-    eps.template segment<3>(nav::ix::bg) = est.b_g - (imu_.gyro_bias() - imu_.gyro_gm_bias());
-    eps.template segment<3>(L.gma) = est.b_a_gm - imu_.accel_gm_bias();
-    eps.template segment<3>(L.gmg) = est.b_g_gm - imu_.gyro_gm_bias();
+    eps.template segment<3>(nav::ix::ba) = est.b_a - (imu.accel_bias() - imu.accel_gm_bias());
+    eps.template segment<3>(nav::ix::bg) = est.b_g - (imu.gyro_bias() - imu.gyro_gm_bias());
+    eps.template segment<3>(L.gma) = est.b_a_gm - imu.accel_gm_bias();
+    eps.template segment<3>(L.gmg) = est.b_g_gm - imu.gyro_gm_bias();
   } else {
-    eps.template segment<3>(nav::ix::ba) = est.b_a - imu_.accel_bias();
-    eps.template segment<3>(nav::ix::bg) = est.b_g - imu_.gyro_bias();
+    eps.template segment<3>(nav::ix::ba) = est.b_a - imu.accel_bias();
+    eps.template segment<3>(nav::ix::bg) = est.b_g - imu.gyro_bias();
   }
   // The bias groups are the total bias: bias state + Gauss-Markov state.
-  put_body(ErrorGroup::accel_bias, epoch, est.accel_bias() - imu_.accel_bias(), nav::ix::ba, L.gma);
-  put_body(ErrorGroup::gyro_bias, epoch, est.gyro_bias() - imu_.gyro_bias(), nav::ix::bg, L.gmg);
+  put_body(ErrorGroup::accel_bias, epoch, est.accel_bias() - imu.accel_bias(), nav::ix::ba, L.gma);
+  put_body(ErrorGroup::gyro_bias, epoch, est.gyro_bias() - imu.gyro_bias(), nav::ix::bg, L.gmg);
   if (L.sa >= 0) {
     eps.template segment<3>(L.sa) = est.M_a.diagonal() - te.M_a.diagonal();
     eps.template segment<3>(L.sg) = est.M_g.diagonal() - te.M_g.diagonal();
@@ -435,8 +359,8 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
     put_elements(ErrorGroup::gyro_g_sensitivity, epoch, eps, L.gg, 9);
   }
   if (L.veh >= 0) {  // land vehicle: estimate minus truth, the mounting as -log(C_true C^T) (land_vehicle.hpp)
-    eps(L.veh) = filter_.odometer_scale_factor() - vehicle_.odometer_scale_factor;
-    const Vector3d m = -nav::log_so3(vehicle_.C_b_v * filter_.mounting_estimate().transpose());
+    eps(L.veh) = filter_.odometer_scale_factor() - sensors_.vehicle().odometer_scale_factor;
+    const Vector3d m = -nav::log_so3(sensors_.vehicle().C_b_v * filter_.mounting_estimate().transpose());
     eps(L.veh + 1) = m.y();
     eps(L.veh + 2) = m.z();
     put_elements(ErrorGroup::odometer_scale_factor, epoch, eps, L.veh, 1);
@@ -452,12 +376,20 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   rec_.nees[static_cast<int>(NeesBlock::attitude)](epoch) = nees3(nav::ix::att);
   // eps^T P^-1 eps = |L^-1 eps|^2
   if (L.clk >= 0) {
-    // Tight coupling: the full NEES leaves out the receiver clock (the last
-    // two states: no consider states), whose true value between GNSS epochs
-    // the trial does not have: the NEES of the marginal of the other states.
-    constexpr int M = N >= 2 ? N - 2 : 1;
-    const Eigen::Matrix<double, M, 1> e_m = eps.template head<M>();
-    const Eigen::Matrix<double, M, M> P_m = P.template topLeftCorner<M, M>();
+    // Tight coupling: the full NEES leaves out the receiver clock, whose true
+    // value between GNSS epochs the trial does not have: the NEES of the
+    // marginal of the other states, e^T P_oo^-1 e, here as the quadratic
+    // form of P with the clock rows and columns replaced by the identity and
+    // e zero there (the same number: that matrix is P_oo (+) I after a
+    // permutation), so that the padding beyond the layout needs no case.
+    Covariance P_m = P;
+    StateVector e_m = eps;
+    for (const int c : {L.clk, L.clk + 1}) {
+      P_m.row(c).setZero();
+      P_m.col(c).setZero();
+      P_m(c, c) = 1.0;
+      e_m(c) = 0.0;
+    }
     rec_.nees[static_cast<int>(NeesBlock::full)](epoch) = e_m.dot(P_m.llt().solve(e_m));
   } else {
     rec_.nees[static_cast<int>(NeesBlock::full)](epoch) =
@@ -466,7 +398,7 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   return epoch_finite(rec_, epoch);
 }
 
-/// One trial of the N-state filter (explicitly instantiated per size).
+/// One trial with a filter of capacity N (explicitly instantiated per capacity).
 template <int N>
 void run_trial_n(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
                  const std::atomic<bool>* stop) {

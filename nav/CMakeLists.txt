@@ -27,7 +27,7 @@ target_compile_features(navmc_nav_models PUBLIC cxx_std_20)
 add_library(navmc::nav_models ALIAS navmc_nav_models)
 
 add_library(navmc_nav)
-# InsGnssFilter<N>, one unit per state size (cmake/StateSizes.cmake).
+# InsGnssFilter<N>, one unit per state capacity (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_nav ins_gnss_filter "nav/filter/ins_gnss_filter_impl.hpp"
   "template class navmc::nav::InsGnssFilter<@N@>;")
 add_library(navmc::nav ALIAS navmc_nav)

@@ -17,9 +17,9 @@ BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
 # No LSan suppressions: no leak was reported, libgomp's included.
 EXCLUDE="${SANITIZE_EXCLUDE:-}"
 ./tools/setup.sh
-# -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-state-size units of the
-# filter and the trial (cmake/StateSizes.cmake, 17 sizes each) dominate the
-# build, and under ASan they compile 3x faster (measured 2026-12-18, GCC 12,
+# -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-capacity units of the
+# filter and the trial (cmake/StateSizes.cmake) dominate the build, and
+# under ASan they compile 3x faster (measured 2026-12-18, GCC 12,
 # the 48-state units: filter 99 s -> 33 s, trial 74 s -> 35 s); -g1 keeps the
 # line tables the sanitizers' stack traces need. -O1 is the optimization
 # level the AddressSanitizer documentation recommends for reasonable speed.

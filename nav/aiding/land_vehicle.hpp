@@ -36,7 +36,7 @@
 // ZARU (at rest w_eb_b = 0; w^_eb_b = w^_ib_b - C^_e_b w_ie_e):
 //   z_w - w^_eb_b = C^_e_b [w_ie x] psi - dw               (one IMU interval's
 //   corrected rate, so R adds the gyro white noise of that interval, S_g / dt).
-// Header-only, instantiated with the filter per state size.
+// Header-only, instantiated with the filter per state capacity.
 #pragma once
 
 #include <Eigen/Core>
@@ -72,6 +72,8 @@ struct VehicleRows {
   VehicleRows(const NavState& ins, const Vector3d& w_ib_b, const Vector3d& f_ib_b, const Matrix3d& A_g,
               const Vector3d& l_bw_b, const Matrix3d& C_b_v, const StateLayout& L)
       : veh(L.veh) {
+    require_fits(L, N, "VehicleRows");
+    if (L.veh < 0) throw std::invalid_argument("VehicleRows: the layout has no land-vehicle states");
     const Matrix3d C_e_b = ins.C_b_e.transpose();
     const Vector3d w_ie_e(0.0, 0.0, wgs84::omega_ie);
     u_v = wheel_velocity_v(ins, w_ib_b, l_bw_b, C_b_v);
@@ -126,6 +128,7 @@ template <int N>
 LinearMeasurement<3, N> zero_angular_rate_measurement(const NavState& ins, const Vector3d& w_ib_b,
                                                       const Vector3d& f_ib_b, const Matrix3d& A_g,
                                                       const StateLayout& L, const Vector3d& z_w, double var) {
+  require_fits(L, N, "zero_angular_rate_measurement");
   LinearMeasurement<3, N> m;
   const Matrix3d C_e_b = ins.C_b_e.transpose();
   m.z = z_w - earth_referenced_rate(ins, w_ib_b);

@@ -1,5 +1,5 @@
 // INS/GNSS error-state Kalman filter, loosely or tightly coupled, closed or
-// open loop, with 15, 21, 33 or 42 estimated states, optional Gauss-Markov
+// open loop, templated on a state capacity (error_state.hpp), with 15, 21, 33 or 42 estimated states, optional Gauss-Markov
 // bias states, receiver clock states (tight coupling), land-vehicle states
 // and aids (odometer, NHC, ZUPT, ZARU: nav/aiding/land_vehicle.hpp), and
 // optional Schmidt consider states (EQUATIONS.md "Integration
@@ -129,8 +129,12 @@ class InsGnssFilter {
   using StateVector = Eigen::Matrix<double, N, 1>;
   using Covariance = Eigen::Matrix<double, N, N>;
 
-  /// Throws std::invalid_argument if the layout of config (state_layout) does
-  /// not have N states, a consider term is also estimated, covariance_interval
+  /// N is the filter's CAPACITY (nav::kStateCapacities): the layout of
+  /// config (state_layout) has n <= N states, and states [n, N) are padding
+  /// (P0's padding rows and columns are ignored: P = I there, x = 0, exactly
+  /// decoupled from the rest; P() and x() are N-sized, their first n entries
+  /// are the filter's). Throws std::invalid_argument if the layout has more
+  /// than N states, a consider term is also estimated, covariance_interval
   /// < 1, van_loan is asked for more than 33 states, the noise model is
   /// invalid, or P0 is not finite, symmetric and positive definite.
   InsGnssFilter(const FilterConfig& config, const NavState& initial_ins, const Covariance& P0,
@@ -248,7 +252,7 @@ class InsGnssFilter {
 };
 
 #define NAVMC_FILTER_EXTERN(N) extern template class InsGnssFilter<N>;
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_FILTER_EXTERN)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_FILTER_EXTERN)
 #undef NAVMC_FILTER_EXTERN
 
 }  // namespace navmc::nav

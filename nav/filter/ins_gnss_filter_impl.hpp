@@ -1,6 +1,6 @@
-// Definitions of InsGnssFilter<N>, included only by the per-size
-// instantiation units that nav/CMakeLists.txt generates (one size each, so
-// that the ten state sizes compile in parallel); the interface is
+// Definitions of InsGnssFilter<N>, included only by the per-capacity
+// instantiation units that nav/CMakeLists.txt generates (one capacity each,
+// so that they compile in parallel); the interface is
 // nav/filter/ins_gnss_filter.hpp, whose extern templates name the sizes.
 #pragma once
 
@@ -38,9 +38,11 @@ InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& init
     : config_(config), layout_(state_layout(config)), ins_(initial_ins), P_(P0), applied_(initial_sensor_estimate),
       clock_offset_(config.clock_offset), clock_drift_(config.clock_drift), C_b_v_(config.C_b_v),
       odometer_scale_factor_(config.odometer_scale_factor) {
-  if (layout_.size != N)
+  if (layout_.size > N)
     throw std::invalid_argument("FilterConfig: its states, bias model and consider list make " +
-                                std::to_string(layout_.size) + " states but the filter has " + std::to_string(N));
+                                std::to_string(layout_.size) + " states but the filter's capacity is " +
+                                std::to_string(N));
+  require_fits(layout_, N, "InsGnssFilter");
   if (config.consider & estimated_terms(config.states))
     throw std::invalid_argument("FilterConfig.consider lists a term that FilterConfig.states estimates");
   if (config.discretization == Discretization::van_loan && N > 33)
@@ -64,9 +66,16 @@ InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& init
   if (!detail::finite_state(initial_ins)) throw std::invalid_argument("InsGnssFilter: initial INS state is not finite");
   if (!P0.allFinite() || !detail::symmetric(P0, 1e-12))
     throw std::invalid_argument("InsGnssFilter: P0 must be finite and symmetric");
-  if (Eigen::LLT<Covariance>(P0).info() != Eigen::Success)
-    throw std::invalid_argument("InsGnssFilter: P0 must be positive definite");
   P_ = P0.template selfadjointView<Eigen::Upper>();
+  // The padding states [size, N) (error_state.hpp, capacities): P = I, decoupled.
+  const int n = layout_.size;
+  if (n < N) {
+    P_.rightCols(N - n).setZero();
+    P_.bottomRows(N - n).setZero();
+    P_.bottomRightCorner(N - n, N - n).setIdentity();
+  }
+  if (Eigen::LLT<Covariance>(P_).info() != Eigen::Success)
+    throw std::invalid_argument("InsGnssFilter: P0 must be positive definite");
   refresh_sensor_correction();
   block_.reset();
 }

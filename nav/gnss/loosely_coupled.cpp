@@ -31,6 +31,7 @@ LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const
                                                       const Vector3d& l_ba_b, const Vector3d& r_ea_e,
                                                       const Vector3d& v_ea_e, const Eigen::Matrix<double, 6, 6>& R_e,
                                                       const StateLayout& L) {
+  require_fits(L, N, "position_velocity_measurement");
   LinearMeasurement<6, N> m;
   const Vector3d l_e = ins.C_b_e * l_ba_b;
   const Vector3d wl_e = ins.C_b_e * w_ib_b.cross(l_ba_b);
@@ -55,7 +56,7 @@ LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const
   template LinearMeasurement<6, N> position_velocity_measurement<N>(                                           \
       const NavState&, const Vector3d&, const Vector3d&, const Matrix3d&, const Vector3d&, const Vector3d&,    \
       const Vector3d&, const Eigen::Matrix<double, 6, 6>&, const StateLayout&);
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_LOOSELY_COUPLED_INSTANTIATE)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_LOOSELY_COUPLED_INSTANTIATE)
 #undef NAVMC_LOOSELY_COUPLED_INSTANTIATE
 
 }  // namespace navmc::nav

@@ -56,7 +56,7 @@ LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const
                                                       const Vector3d& f_ib_b, const Matrix3d& A_g,
                                                       const Vector3d& l_ba_b, const Vector3d& r_ea_e,
                                                       const Vector3d& v_ea_e, const Eigen::Matrix<double, 6, 6>& R_e,
-                                                      const StateLayout& L = standard_layout(N));
+                                                      const StateLayout& L);
 
 #define NAVMC_LOOSELY_COUPLED_EXTERN(N)                                                                         \
   extern template LinearMeasurement<3, N> position_measurement<N>(const NavState&, const Vector3d&,           \
@@ -64,7 +64,7 @@ LinearMeasurement<6, N> position_velocity_measurement(const NavState& ins, const
   extern template LinearMeasurement<6, N> position_velocity_measurement<N>(                                   \
       const NavState&, const Vector3d&, const Vector3d&, const Matrix3d&, const Vector3d&, const Vector3d&,   \
       const Vector3d&, const Eigen::Matrix<double, 6, 6>&, const StateLayout&);
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_LOOSELY_COUPLED_EXTERN)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_LOOSELY_COUPLED_EXTERN)
 #undef NAVMC_LOOSELY_COUPLED_EXTERN
 
 }  // namespace navmc::nav

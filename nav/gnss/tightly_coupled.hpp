@@ -14,7 +14,7 @@
 //   H_rate = (d rate / d v_ea) H_v + (d rate / d r_ea) H_r,  column clk+1: -1
 // since rho~ - rho^ = (d rho / d r_ea)(r_ea - r^_ea) + (c - c^).
 // R is the variance of the one measurement. Header-only (instantiated where
-// the filter is, per state size).
+// the filter is, per state capacity).
 #pragma once
 
 #include <Eigen/Core>
@@ -35,6 +35,7 @@ struct TightlyCoupledRows {
   TightlyCoupledRows(const NavState& ins, const Vector3d& w_ib_b, const Vector3d& f_ib_b, const Matrix3d& A_g,
                      const Vector3d& l_ba_b, const StateLayout& L)
       : r_ea(antenna_position(ins, l_ba_b)), v_ea(antenna_velocity(ins, w_ib_b, l_ba_b)), clk(L.clk) {
+    if (L.clk < 0) throw std::invalid_argument("TightlyCoupledRows: the layout has no clock states");
     // z of the loose measurement is not used: the rows are.
     const LinearMeasurement<6, N> m = position_velocity_measurement<N>(ins, w_ib_b, f_ib_b, A_g, l_ba_b, r_ea, v_ea,
                                                                        Eigen::Matrix<double, 6, 6>::Zero(), L);

@@ -79,6 +79,7 @@ Matrix3d gravity_gradient_model(const Vector3d& r_eb_e, GravityGradient model) {
 template <int N>
 ErrorDynamicsBlocks<N> error_dynamics_blocks(const DynamicsAverages& m, const ImuNoiseModel& imu,
                                              GravityGradient gravity, const StateLayout& L) {
+  require_fits(L, N, "error_dynamics_blocks");
   constexpr int s0 = 9;  // first sensor state: column j of Fns is state s0 + j
   ErrorDynamicsBlocks<N> F;
   // Omega_ie = w_ie [e_z x]: only two non-zero elements.
@@ -160,6 +161,7 @@ SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& i
 template <int N>
 NoiseDensityBlocks<N> noise_density_blocks(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
                                            const ImuNoiseModel& imu, const StateLayout& L) {
+  require_fits(L, N, "noise_density_blocks");
   constexpr int s0 = 9;
   NoiseDensityBlocks<N> Qc;
   // G w: attitude <- C^ A_g w_g, velocity <- C^ A_a w_a (seed (16) noise input)
@@ -213,7 +215,7 @@ ImuErrorEstimate propagate_applied_estimate(const ImuErrorEstimate& applied, con
                                                          const ImuNoiseModel&, const StateLayout&);           \
   template SquareMatrix<N> noise_density<N>(const Matrix3d&, const Matrix3d&, const Matrix3d&,                 \
                                             const ImuNoiseModel&, const StateLayout&);
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_ERROR_MODEL_INSTANTIATE)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_ERROR_MODEL_INSTANTIATE)
 #undef NAVMC_ERROR_MODEL_INSTANTIATE
 
 }  // namespace navmc::nav

@@ -125,22 +125,24 @@ LinearizationPoint linearization_point(const NavState& ins, const ImuIncrement& 
 Matrix3d gravity_gradient_model(const Vector3d& r_eb_e, GravityGradient model);
 
 /// Continuous-time F (N x N) from averages (see the header comment).
+/// Every function of this header that takes a layout L and a capacity N
+/// throws std::invalid_argument when L does not fit N (require_fits): the
+/// layout is always given, never defaulted.
 template <int N>
 SquareMatrix<N> error_dynamics(const DynamicsAverages& m, const ImuNoiseModel& imu, GravityGradient gravity,
-                               const StateLayout& L = standard_layout(N));
+                               const StateLayout& L);
 
 /// Continuous-time F at a point.
 template <int N>
-SquareMatrix<N> error_dynamics(const LinearizationPoint& p, const ImuNoiseModel& imu,
-                               GravityGradient gravity = GravityGradient::full,
-                               const StateLayout& L = standard_layout(N)) {
+SquareMatrix<N> error_dynamics(const LinearizationPoint& p, const ImuNoiseModel& imu, GravityGradient gravity,
+                               const StateLayout& L) {
   return error_dynamics<N>(averages_at(p), imu, gravity, L);
 }
 
 /// Qc = G Qw G^T (N x N), the state-space noise PSD matrix at attitude C_b_e.
 template <int N>
 SquareMatrix<N> noise_density(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
-                              const ImuNoiseModel& imu, const StateLayout& L = standard_layout(N));
+                              const ImuNoiseModel& imu, const StateLayout& L);
 
 /// The block structure every F of this model has (see the header comment):
 ///   F = [ Fnn  Fns ]   Fnn: 9 x 9 navigation block, Fns: 9 x S sensor columns,
@@ -157,7 +159,7 @@ struct ErrorDynamicsBlocks {
 /// The blocks of error_dynamics<N> (the same numbers; error_dynamics assembles them).
 template <int N>
 ErrorDynamicsBlocks<N> error_dynamics_blocks(const DynamicsAverages& m, const ImuNoiseModel& imu,
-                                             GravityGradient gravity, const StateLayout& L = standard_layout(N));
+                                             GravityGradient gravity, const StateLayout& L);
 
 /// The non-zero blocks of noise_density<N>: Qc = blockdiag(att, vel, 0_3, diag(sensor)).
 template <int N>
@@ -170,7 +172,7 @@ struct NoiseDensityBlocks {
 
 template <int N>
 NoiseDensityBlocks<N> noise_density_blocks(const Matrix3d& C_b_e, const Matrix3d& A_a, const Matrix3d& A_g,
-                                           const ImuNoiseModel& imu, const StateLayout& L = standard_layout(N));
+                                           const ImuNoiseModel& imu, const StateLayout& L);
 
 /// A [I, diag(u), offdiag(u)] truncated to K = 3, 6 or 12 columns: the
 /// Jacobian of the corrected measurement error of one triad with respect to
@@ -654,7 +656,7 @@ void structured_predict(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x, cons
                                                                 const ImuNoiseModel&, const StateLayout&);          \
   extern template SquareMatrix<N> noise_density<N>(const Matrix3d&, const Matrix3d&, const Matrix3d&,                \
                                                    const ImuNoiseModel&, const StateLayout&);
-NAVMC_FOR_EACH_STATE_SIZE(NAVMC_ERROR_MODEL_EXTERN)
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_ERROR_MODEL_EXTERN)
 #undef NAVMC_ERROR_MODEL_EXTERN
 
 }  // namespace navmc::nav

@@ -57,6 +57,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <iterator>
+#include <stdexcept>
+#include <string>
 
 #include "nav/ins/mechanization.hpp"
 
@@ -162,31 +165,56 @@ constexpr StateLayout state_layout(StateSet states, bool gauss_markov = false, u
 /// Number of error states of a plain state set (no Gauss-Markov, no consider states).
 constexpr int state_count(StateSet s) { return state_layout(s).size; }
 
-/// The plain state set with N states (15, 21, 33, 42), as InsGnssFilter<N> has
-/// always meant; the default layout of the N-templated model functions.
+/// The plain state set with N states (15, 21, 33 or 42: biases, + scale
+/// factors, + cross-couplings, + G_g). Any other N is an error
+/// (std::invalid_argument), never a layout of another size.
 constexpr StateLayout standard_layout(int N) {
-  return state_layout(N == 15 ? StateSet::biases
-                              : (N == 21 ? StateSet::scale_factors
-                                         : (N == 33 ? StateSet::cross_couplings : StateSet::g_sensitivity)));
+  if (N == 15) return state_layout(StateSet::biases);
+  if (N == 21) return state_layout(StateSet::scale_factors);
+  if (N == 33) return state_layout(StateSet::cross_couplings);
+  if (N == 42) return state_layout(StateSet::g_sensitivity);
+  throw std::invalid_argument("standard_layout: no plain state set has " + std::to_string(N) + " states");
 }
 
-/// The state sizes a filter can be built with: every state set, with or
-/// without Gauss-Markov states, with any consider list (loose coupling); the
-/// same plus the 3 land-vehicle states (whose sizes are loose sizes but for
-/// 18, 45 and 51); and every state set with or without Gauss-Markov states
-/// plus the 2 clock states (tight coupling, no consider list, no vehicle
-/// states); instantiated per size (cmake/StateSizes.cmake) and dispatched at
-/// run time by the engine.
-inline constexpr int kLooseStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48};
-inline constexpr int kVehicleStateSizes[] = {18, 45, 51};  // loose + vehicle sizes that are not loose sizes
-inline constexpr int kTightStateSizes[] = {17, 23, 29, 35, 41, 44, 50};
-inline constexpr int kStateSizes[] = {15, 21, 24, 27, 30, 33, 36, 39, 42, 48, 18, 45, 51, 17, 23, 29, 35, 41, 44, 50};
-/// X(N) for each of kLooseStateSizes (what loose coupling without vehicle
-/// states and the covariance analysis can have) and for each of kStateSizes
-/// (the filter and the trial).
-#define NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(15) X(21) X(24) X(27) X(30) X(33) X(36) X(39) X(42) X(48)
-#define NAVMC_FOR_EACH_STATE_SIZE(X) \
-  NAVMC_FOR_EACH_LOOSE_STATE_SIZE(X) X(18) X(45) X(51) X(17) X(23) X(29) X(35) X(41) X(44) X(50)
+/// State capacities. The filter and the model functions are templates on a
+/// CAPACITY N (fixed-size Eigen storage, no heap), not on the layout's size:
+/// a layout of n <= N states uses states [0, n) and leaves [n, N) as
+/// padding, which the models keep exactly decoupled (zero rows and columns
+/// of F, Q and H; P = I and x = 0 on the padding, so the gain's padding rows
+/// are exactly zero). A layout of exactly N states computes what it always
+/// did, bit for bit; a smaller one costs what its capacity costs. A new state
+/// block therefore adds no compile unit until the largest capacity is
+/// exceeded. THE list (cmake/StateSizes.cmake reads this line): each
+/// capacity is one instantiation of the filter and one of the trial. 15, 48
+/// and 51 are the plain 15-state filter, the shipped default (39 estimated +
+/// 9 considered) and the default with the 3 land-vehicle states.
+#define NAVMC_FOR_EACH_STATE_CAPACITY(X) X(15) X(21) X(33) X(42) X(48) X(51)
+#define NAVMC_STATE_CAPACITY_ITEM(N) N,
+inline constexpr int kStateCapacities[] = {NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_STATE_CAPACITY_ITEM)};
+#undef NAVMC_STATE_CAPACITY_ITEM
+inline constexpr int kMaxStateCapacity = kStateCapacities[std::size(kStateCapacities) - 1];
+
+/// The smallest capacity that holds n states; 0 when none does (n above
+/// kMaxStateCapacity, or n < 15).
+constexpr int state_capacity(int n) {
+  if (n < 15) return 0;
+  for (const int c : kStateCapacities)
+    if (n <= c) return c;
+  return 0;
+}
+
+/// Throws std::invalid_argument unless the layout L fits a capacity of N
+/// states (L.size <= N, every block inside): `what` names the caller. Every
+/// nav function that takes a layout and a capacity checks it, so a wrong
+/// layout is an error, never a write past fixed-size storage.
+inline void require_fits(const StateLayout& L, int N, const char* what) {
+  const int blocks[] = {L.sa + 3, L.sg + 3, L.ma + 6, L.mg + 6, L.gg + 9, L.gma + 3, L.gmg + 3, L.clk + 2, L.veh + 3};
+  bool ok = L.size >= 15 && L.size <= N && L.estimated >= 15 && L.estimated <= L.size;
+  for (const int end : blocks) ok = ok && end <= L.size;
+  if (!ok)
+    throw std::invalid_argument(std::string(what) + ": a layout of " + std::to_string(L.size) +
+                                " states does not fit a capacity of " + std::to_string(N));
+}
 
 /// Row and column of the k-th cross-coupling element of M (row-major off-diagonal).
 inline constexpr int offdiag_row[6] = {0, 0, 1, 1, 2, 2};
@@ -242,7 +270,8 @@ ImuIncrement correct_increment(const ImuIncrement& measured, const Vector3d& b_a
 /// filter's total sensor estimate. Considered states are never added.
 template <int N>
 ImuErrorEstimate add_sensor_states(const ImuErrorEstimate& applied, const Eigen::Matrix<double, N, 1>& x,
-                                   const StateLayout& L = standard_layout(N)) {
+                                   const StateLayout& L) {
+  require_fits(L, N, "add_sensor_states");
   ImuErrorEstimate e = applied;
   auto estimated = [&L](int at) { return at >= 0 && at < L.estimated; };
   e.b_a += x.template segment<3>(ix::ba);

@@ -148,7 +148,7 @@ TEST(Beliefs, InitialCovarianceRotatesNedToEcef) {
   p.gyro_bias = {1e-12, 2e-12, 3e-12};
   const double lat = 45 * deg, lon = 7 * deg;
   const Eigen::Matrix3d C_e_n = nav::C_e_n(lat, lon);
-  const Eigen::Matrix<double, 15, 15> P = engine::initial_covariance<15>(p, C_e_n);
+  const Eigen::Matrix<double, 15, 15> P = engine::initial_covariance<15>(p, C_e_n, nav::standard_layout(15));
   // Rotated back to NED the blocks are the diagonal variances; the ECEF
   // vertical (up = -D) of the position block is sigma_D^2 along the geodetic normal.
   const Eigen::Matrix3d Ppos_ned = C_e_n * P.block<3, 3>(nav::ix::pos, nav::ix::pos) * C_e_n.transpose();

@@ -289,17 +289,24 @@ TEST(ErrorDynamics, ConsiderLayoutHasTheFOfTheEstimatedTerms) {
   EXPECT_EQ(state_layout(StateSet::cross_couplings, false, kScaleFactorTerms), state_layout(StateSet::cross_couplings));
 }
 
-// Every size a layout can have is instantiated (kStateSizes).
-TEST(StateLayout, EverySizeIsInstantiated) {
+// Every layout a filter can have fits a capacity (kStateCapacities): the
+// smallest capacity that holds it is instantiated, and the layout fits it.
+void expect_fits_a_capacity(const StateLayout& L) {
+  const int c = state_capacity(L.size);
+  ASSERT_GT(c, 0) << L.size;
+  EXPECT_GE(c, L.size);
+  EXPECT_NE(std::find(std::begin(kStateCapacities), std::end(kStateCapacities), c), std::end(kStateCapacities));
+  EXPECT_NO_THROW(require_fits(L, c, "test"));
+  // ... and no smaller capacity takes it.
+  for (const int smaller : kStateCapacities)
+    if (smaller < c) EXPECT_THROW(require_fits(L, smaller, "test"), std::invalid_argument) << L.size;
+}
+
+TEST(StateLayout, EveryLayoutFitsACapacity) {
   for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
     for (const bool gm : {false, true})
-      for (unsigned consider = 0; consider < 8; ++consider) {
-        const int n = state_layout(st, gm, consider).size;
-        EXPECT_NE(std::find(std::begin(kStateSizes), std::end(kStateSizes), n), std::end(kStateSizes)) << n;
-        EXPECT_NE(std::find(std::begin(kLooseStateSizes), std::end(kLooseStateSizes), n), std::end(kLooseStateSizes));
-      }
-  // Land vehicle: + 3 states after the estimated blocks, with any consider
-  // list (loose coupling); every size is a loose size or one of kVehicleStateSizes.
+      for (unsigned consider = 0; consider < 8; ++consider) expect_fits_a_capacity(state_layout(st, gm, consider));
+  // Land vehicle: + 3 states after the estimated blocks, with any consider list (loose coupling).
   for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
     for (const bool gm : {false, true})
       for (unsigned consider = 0; consider < 8; ++consider) {
@@ -308,12 +315,7 @@ TEST(StateLayout, EverySizeIsInstantiated) {
         EXPECT_EQ(L.size, L0.size + 3);
         EXPECT_EQ(L.estimated, L0.estimated + 3);
         EXPECT_EQ(L.veh, L0.estimated);
-        EXPECT_NE(std::find(std::begin(kStateSizes), std::end(kStateSizes), L.size), std::end(kStateSizes)) << L.size;
-        const bool loose = std::find(std::begin(kLooseStateSizes), std::end(kLooseStateSizes), L.size) !=
-                           std::end(kLooseStateSizes);
-        const bool vehicle = std::find(std::begin(kVehicleStateSizes), std::end(kVehicleStateSizes), L.size) !=
-                             std::end(kVehicleStateSizes);
-        EXPECT_TRUE(loose || vehicle) << L.size;
+        expect_fits_a_capacity(L);
       }
   // Tight coupling: + 2 clock states after the estimated blocks, no consider list.
   for (const StateSet st : {StateSet::biases, StateSet::scale_factors, StateSet::cross_couplings, StateSet::g_sensitivity})
@@ -322,9 +324,13 @@ TEST(StateLayout, EverySizeIsInstantiated) {
       EXPECT_EQ(L.size, state_layout(st, gm).size + 2);
       EXPECT_EQ(L.clk, L.size - 2);
       EXPECT_EQ(L.estimated, L.size);
-      EXPECT_NE(std::find(std::begin(kTightStateSizes), std::end(kTightStateSizes), L.size), std::end(kTightStateSizes))
-          << L.size;
+      expect_fits_a_capacity(L);
     }
+  // The capacities are increasing, and the first is the plain 15-state filter.
+  EXPECT_EQ(kStateCapacities[0], 15);
+  for (std::size_t i = 1; i < std::size(kStateCapacities); ++i) EXPECT_LT(kStateCapacities[i - 1], kStateCapacities[i]);
+  EXPECT_EQ(state_capacity(kMaxStateCapacity + 1), 0);
+  EXPECT_EQ(state_capacity(14), 0);
 }
 
 // The clock block (tight coupling) over T: P <- Phi P Phi^T + Q with
@@ -344,12 +350,13 @@ TEST(StateLayout, ClockStatesPropagateAsATwoStateClock) {
   NavState s;
   s.r_eb_e = r;
   s.C_b_e = C_e_n(0.7, 0.1).transpose();
-  Eigen::Matrix<double, 17, 17> P0 = Eigen::Matrix<double, 17, 17>::Identity() * 1e-4;
+  // A 17-state layout in the filter of capacity 21 (states 17..20: padding).
+  Eigen::Matrix<double, 21, 21> P0 = Eigen::Matrix<double, 21, 21>::Identity() * 1e-4;
   P0(15, 15) = 25.0;
   P0(16, 16) = 0.5;
   P0(15, 16) = P0(16, 15) = 0.3;
   P0(15, 6) = P0(6, 15) = 1e-5;  // a clock-position correlation carried along
-  InsGnssFilter<17> f(cfg, s, P0);
+  InsGnssFilter<21> f(cfg, s, P0);
   const double T = 2.0;
   f.flush_covariance();
   ImuIncrement inc;  // any increment: the clock block does not see it
@@ -372,15 +379,15 @@ TEST(ErrorDynamics, GaussMarkovAndRandomWalkSensorBlocks) {
   p.r_eb_e = geodetic_to_ecef({0.3, 0.2, 0.0});
   const ImuNoiseModel imu = bias_taus();
   const StateLayout L = state_layout(StateSet::cross_couplings, true);
-  const SquareMatrix<39> F = error_dynamics<39>(p, imu, GravityGradient::full, L);
+  const SquareMatrix<42> F = error_dynamics<42>(p, imu, GravityGradient::full, L);  // 39 states, capacity 42
   EXPECT_EQ(Matrix3d(F.block<3, 3>(L.gma, L.gma)), Matrix3d((-1.0 / 300.0) * Matrix3d::Identity()));
   EXPECT_EQ(Matrix3d(F.block<3, 3>(L.gmg, L.gmg)), Matrix3d((-1.0 / 600.0) * Matrix3d::Identity()));
   // The bias states beside them are random constants / random walks.
-  EXPECT_NEAR(F.bottomRows<39 - 9>().norm(), std::sqrt(3.0 / (300.0 * 300.0) + 3.0 / (600.0 * 600.0)), 1e-18);
+  EXPECT_NEAR(F.bottomRows<42 - 9>().norm(), std::sqrt(3.0 / (300.0 * 300.0) + 3.0 / (600.0 * 600.0)), 1e-18);
   // The Gauss-Markov states enter the navigation errors exactly as the bias does.
   EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::vel, L.gma)), Matrix3d(F.block<3, 3>(ix::vel, ix::ba)));
   EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::att, L.gmg)), Matrix3d(F.block<3, 3>(ix::att, ix::bg)));
-  EXPECT_EQ(error_dynamics<33>(p, imu).bottomRows<33 - 9>().norm(), 0.0);
+  EXPECT_EQ(error_dynamics<33>(p, imu, GravityGradient::full, standard_layout(33)).bottomRows<33 - 9>().norm(), 0.0);
 }
 
 // A Gauss-Markov bias state of the filter, discretized as the filter does
@@ -453,8 +460,8 @@ TEST(ErrorDynamics, AccumulatorOfConstantPointGivesPointF) {
   acc.reset();
   for (int i = 0; i < 7; ++i) acc.add(c.est.C_b_e, c.est.C_b_e, p.f_ib_b, p.w_ib_b, 0.01);
   const ImuNoiseModel imu;
-  const SquareMatrix<33> Fa = error_dynamics<33>(acc.mean(c.est.r_eb_e, A_a, A_g), imu, GravityGradient::full);
-  const SquareMatrix<33> Fp = error_dynamics<33>(p, imu);
+  const SquareMatrix<33> Fa = error_dynamics<33>(acc.mean(c.est.r_eb_e, A_a, A_g), imu, GravityGradient::full, standard_layout(33));
+  const SquareMatrix<33> Fp = error_dynamics<33>(p, imu, GravityGradient::full, standard_layout(33));
   EXPECT_LT((Fa - Fp).cwiseAbs().maxCoeff(), 1e-13 * Fp.cwiseAbs().maxCoeff());
   EXPECT_NEAR(acc.time(), 0.07, 1e-15);
   EXPECT_EQ(acc.steps(), 7);
@@ -493,7 +500,7 @@ TEST(NoiseDensity, BlocksAndGaussMarkovDrivingPsd) {
   const Matrix3d C = euler_to_dcm(Vector3d(0.1, 0.2, 0.3));
   imu.accel_bias_psd = Vector3d::Constant(3e-9);
   const StateLayout L = state_layout(StateSet::cross_couplings, true);
-  const SquareMatrix<39> Qc = noise_density<39>(C, Matrix3d::Identity(), Matrix3d::Identity(), imu, L);
+  const SquareMatrix<42> Qc = noise_density<42>(C, Matrix3d::Identity(), Matrix3d::Identity(), imu, L);  // 39 states
   // Isotropic gyro noise: C n^2 I C^T = n^2 I (seed (28)).
   EXPECT_LT((Qc.block<3, 3>(ix::att, ix::att) - 1e-10 * Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-24);
   const Matrix3d Qv = C * Vector3d(1e-6, 4e-6, 9e-6).asDiagonal() * C.transpose();
@@ -639,8 +646,8 @@ TEST(Discretization, FifteenStateMethodsAgreeAtImuRate) {
   imu.gyro_noise.setConstant(1e-5);
   imu.accel_bias_psd.setConstant(1e-10);
   imu.gyro_bias_psd.setConstant(1e-14);
-  const SquareMatrix<15> F = error_dynamics<15>(p, imu);
-  const SquareMatrix<15> Qc = noise_density<15>(c.est.C_b_e, Matrix3d::Identity(), Matrix3d::Identity(), imu);
+  const SquareMatrix<15> F = error_dynamics<15>(p, imu, GravityGradient::full, standard_layout(15));
+  const SquareMatrix<15> Qc = noise_density<15>(c.est.C_b_e, Matrix3d::Identity(), Matrix3d::Identity(), imu, standard_layout(15));
   const double dt = 0.01;
   const DiscreteModel<15> vl = discretize<15>(F, Qc, dt, Discretization::van_loan);
   EXPECT_LT((vl.Phi - expm<15>(F * dt)).cwiseAbs().maxCoeff(), 1e-15);

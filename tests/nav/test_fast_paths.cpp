@@ -156,7 +156,7 @@ TEST(StructuredPropagation, MatchesDensePredictGaussMarkov21) {
   check_structured_predict<21>(state_layout(StateSet::biases, true), "N=21 biases+gauss_markov");
 }
 TEST(StructuredPropagation, MatchesDensePredictGaussMarkov39) {
-  check_structured_predict<39>(state_layout(StateSet::cross_couplings, true), "N=39 cross_couplings+gauss_markov");
+  check_structured_predict<42>(state_layout(StateSet::cross_couplings, true), "39 states in capacity 42: cross_couplings+gauss_markov");
 }
 
 // The reference mechanization, written with the public reference forms.

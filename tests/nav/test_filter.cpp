@@ -105,7 +105,7 @@ TEST(SensorCorrection, InvertsTheSensorModel) {
 TEST(SensorStates, AddSensorStatesLayout) {
   Vec<33> x;
   for (int i = 0; i < 33; ++i) x(i) = 1.0 + i;
-  const ImuErrorEstimate e = add_sensor_states<33>(ImuErrorEstimate{}, x);
+  const ImuErrorEstimate e = add_sensor_states<33>(ImuErrorEstimate{}, x, standard_layout(33));
   EXPECT_EQ(e.b_a, Vector3d(10, 11, 12));
   EXPECT_EQ(e.b_g, Vector3d(13, 14, 15));
   EXPECT_EQ(e.M_a.diagonal(), Vector3d(16, 17, 18));
@@ -114,7 +114,7 @@ TEST(SensorStates, AddSensorStatesLayout) {
   Ma << 16, 22, 23, 24, 17, 25, 26, 27, 18;
   EXPECT_EQ(e.M_a, Ma);
   EXPECT_EQ(e.M_g(2, 1), 33.0);
-  const ImuErrorEstimate e15 = add_sensor_states<15>(ImuErrorEstimate{}, Vec<15>(x.head<15>()));
+  const ImuErrorEstimate e15 = add_sensor_states<15>(ImuErrorEstimate{}, Vec<15>(x.head<15>()), standard_layout(15));
   EXPECT_EQ(e15.M_a, Matrix3d::Zero());
 }
 
@@ -328,13 +328,13 @@ void check_tight_jacobians(const StateLayout& L) {
 }
 
 TEST(TightlyCoupled, JacobiansMatchCentralDifferences17) {
-  check_tight_jacobians<17>(state_layout(StateSet::biases, false, kNoTerms, true));
+  check_tight_jacobians<21>(state_layout(StateSet::biases, false, kNoTerms, true));
 }
 TEST(TightlyCoupled, JacobiansMatchCentralDifferencesScaleFactorsGaussMarkov29) {
-  check_tight_jacobians<29>(state_layout(StateSet::scale_factors, true, kNoTerms, true));
+  check_tight_jacobians<33>(state_layout(StateSet::scale_factors, true, kNoTerms, true));
 }
 TEST(TightlyCoupled, JacobiansMatchCentralDifferencesGSensitivity44) {
-  check_tight_jacobians<44>(state_layout(StateSet::g_sensitivity, false, kNoTerms, true));
+  check_tight_jacobians<48>(state_layout(StateSet::g_sensitivity, false, kNoTerms, true));
 }
 
 // Land-vehicle rows (nav/aiding/land_vehicle.hpp) against central
@@ -414,10 +414,10 @@ void check_vehicle_jacobians(const StateLayout& L) {
 }
 
 TEST(LandVehicle, JacobiansMatchCentralDifferences18) {
-  check_vehicle_jacobians<18>(state_layout(StateSet::biases, false, kNoTerms, false, true));
+  check_vehicle_jacobians<21>(state_layout(StateSet::biases, false, kNoTerms, false, true));
 }
 TEST(LandVehicle, JacobiansMatchCentralDifferencesGSensitivity45) {
-  check_vehicle_jacobians<45>(state_layout(StateSet::g_sensitivity, false, kNoTerms, false, true));
+  check_vehicle_jacobians<48>(state_layout(StateSet::g_sensitivity, false, kNoTerms, false, true));
 }
 TEST(LandVehicle, JacobiansMatchCentralDifferencesCrossCouplingsGaussMarkov42) {
   check_vehicle_jacobians<42>(state_layout(StateSet::cross_couplings, true, kNoTerms, false, true));
