@@ -6,7 +6,9 @@ target_include_directories(navmc_record_codec PUBLIC $<BUILD_INTERFACE:${PROJECT
 target_link_libraries(navmc_record_codec PUBLIC navmc::analysis PRIVATE $<BUILD_INTERFACE:navmc_options>)
 if(NAVMC_MPI)
   # navmc_mpi: the MPI process (rank 0 runs the command, the others serve trials) and its Scheduler.
-  add_library(navmc_mpi distributed.cpp)
+  # transport: the messages and heartbeats; worker: the other ranks; schedulers: rank 0's side
+  # of a run; process: start and end.
+  add_library(navmc_mpi transport.cpp worker.cpp schedulers.cpp process.cpp)
   add_library(navmc::mpi ALIAS navmc_mpi)
   target_link_libraries(navmc_mpi PUBLIC navmc::engine PRIVATE navmc_record_codec navmc::analysis_io MPI::MPI_CXX navmc_options)
 endif()

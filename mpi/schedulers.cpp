@@ -1,221 +1,49 @@
-// See distributed.hpp for the protocol. Messages (tag: payload, int64 words
-// then length-prefixed strings):
-//   kJob        0 -> w  job id, first trial, trial count, threads, heartbeat [ms], resolved scenario YAML, scenario file
-//   kRequest    w -> 0  job id, block size wanted (sent once after loading the job)
-//   kAssign     0 -> w  job id, block start (relative to the first trial), block length (0: no more)
-//   kResult     w -> 0  job id, block start, block length, the encoded records; asks for the next block
-//   kPartial    w -> 0  job id, block start, block length, one finished flag per trial, the finished records
-//                       (the answer to kStop: the trials of the current block that finished before it)
-//   kTask       0 -> w  job id, task index, heartbeat [ms], payload (a sweep point)
-//   kTaskResult w -> 0  job id, task index, finished (0: stopped), result bytes
-//   kHeartbeat  w -> 0  job id, trials (or tasks) this rank finished in the job
-//   kStop       0 -> w  job id: stop now and send what is finished
-//   kError      w -> 0  job id, message (the rank then waits for the next job or the end)
-//   kQuit       0 -> w  exit status
-// Threads: MPI_THREAD_SERIALIZED. Every MPI call goes through g_mpi (one
-// call, or a probe and its receive, at a time): on a worker, the main thread
-// and its pulse thread (heartbeats, kStop); on rank 0, the main thread outside
-// a run and its coordinator thread during it.
-#include "mpi/distributed.hpp"
-
-#include <mpi.h>
-#include <omp.h>
+// Rank 0's side of a distributed run (moved from distributed.cpp as it was):
+// its stop handler, the coordinators of a trial run and of a task run, and
+// the two schedulers.
 #include <unistd.h>
-
-#include <csignal>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <thread>
 #include <vector>
 
+#include "engine/ensemble.hpp"
+#include "engine/tasks.hpp"
 #include "engine/trial.hpp"
+#include "mpi/distributed.hpp"
+#include "mpi/process.hpp"
 #include "mpi/record_codec.hpp"
-#include "sim/trajectory/trajectory.hpp"
+#include "mpi/transport.hpp"
 
 namespace navmc::mpi {
 namespace {
 
 using engine::Scenario;
 using engine::TrialContext;
-using Clock = std::chrono::steady_clock;
 
-enum Tag : int {
-  kJob = 101, kRequest, kAssign, kResult, kError, kQuit, kHeartbeat, kStop, kPartial, kTask, kTaskResult
-};
-
-constexpr std::size_t kBlockBytes = std::size_t{256} << 20;   // largest block message [bytes]
 constexpr std::size_t kWindowBytes = std::size_t{256} << 20;  // rank 0's buffer of early records [bytes]
 // After a stop, how long rank 0 waits for the other ranks' finished work
 // before writing. Open MPI kills a rank 1 s after its SIGTERM by default
 // (odls_base_sigkill_timeout); the ranks answer within milliseconds.
 constexpr std::chrono::milliseconds kDrain{300};
-constexpr std::chrono::milliseconds kPulseTick{20};  // a pulse thread's poll of kStop and the stop flag
 
 // The line rank 0's signal handler writes (write(2) is async-signal-safe):
 // mpirun may stop relaying a rank's output soon after it is stopped.
 constexpr char kStoppingLine[] =
     "navmc: stop signal under MPI: gathering the work finished on every rank\n";
-
-struct World {
-  int rank = 0;
-  int size = 1;
-  bool dirty = false;       // a distributed run ended abnormally: workers may be mid-block or lost
-  bool stop_answered = false;  // after a stop, every worker at work answered it (the job can end cleanly)
-  bool quit_received = false;  // a worker got kQuit
-  bool coordinator_stuck = false;  // rank 0's coordinator is inside an MPI call that may never return
-  std::int64_t last_job = 0;
-  std::vector<std::string> hosts;  // processor name of each rank
-};
-World g_world;
-ProcessHooks g_hooks;
-double g_rank_timeout = kDefaultRankTimeout;
-std::mutex g_mpi;  // serializes MPI calls (see the top of the file)
-std::mutex g_reported_mutex;
-std::string g_reported;  // an error line this layer printed itself
-
-std::atomic<bool>& stop_flag() { return *g_hooks.stop; }
-
-// A failed MPI call: on rank 0 during a run, most often a rank that died (its
-// shared-memory or network peer is gone).
-struct MpiFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-void check(int rc, const char* what) {
-  if (rc == MPI_SUCCESS) return;
-  char text[MPI_MAX_ERROR_STRING];
-  int len = 0;
-  MPI_Error_string(rc, text, &len);
-  throw MpiFailure(std::string("MPI: ") + what + " failed: " + std::string(text, static_cast<std::size_t>(len)));
-}
-
-// Control messages: int64 words and strings in a byte buffer.
-class Out {
- public:
-  Out& i64(std::int64_t v) {
-    const auto* p = reinterpret_cast<const std::byte*>(&v);
-    b_.insert(b_.end(), p, p + sizeof v);
-    return *this;
-  }
-  Out& str(const std::string& s) {
-    i64(static_cast<std::int64_t>(s.size()));
-    const auto* p = reinterpret_cast<const std::byte*>(s.data());
-    b_.insert(b_.end(), p, p + s.size());
-    return *this;
-  }
-  std::vector<std::byte>& bytes() { return b_; }
-
- private:
-  std::vector<std::byte> b_;
-};
-
-class In {
- public:
-  explicit In(const std::vector<std::byte>& b) : b_(b) {}
-  std::int64_t i64() {
-    need(sizeof(std::int64_t));
-    std::int64_t v = 0;
-    std::memcpy(&v, b_.data() + pos_, sizeof v);
-    pos_ += sizeof v;
-    return v;
-  }
-  std::string str() {
-    const std::int64_t n = i64();
-    if (n < 0) throw std::runtime_error("MPI: malformed message (negative string length)");
-    need(static_cast<std::size_t>(n));
-    std::string s(reinterpret_cast<const char*>(b_.data() + pos_), static_cast<std::size_t>(n));
-    pos_ += static_cast<std::size_t>(n);
-    return s;
-  }
-  const std::byte* here() const { return b_.data() + pos_; }
-  void skip(std::size_t n) {
-    need(n);
-    pos_ += n;
-  }
-  std::size_t left() const { return b_.size() - pos_; }
-
- private:
-  void need(std::size_t n) const {
-    if (b_.size() - pos_ < n) throw std::runtime_error("MPI: malformed message (truncated)");
-  }
-  const std::vector<std::byte>& b_;
-  std::size_t pos_ = 0;
-};
-
-void send(std::vector<std::byte>& b, int dest, int tag) {
-  if (b.size() > static_cast<std::size_t>(INT32_MAX)) throw std::runtime_error("MPI: message beyond 2 GiB");
-  const std::lock_guard<std::mutex> lk(g_mpi);
-  check(MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
-}
-
-// A message from `source` with `tag` (MPI_ANY_*: any), if one is waiting: the
-// probe and its receive under one lock, so no other thread takes it between.
-bool try_receive(int source, int tag, std::vector<std::byte>& out, MPI_Status& st) {
-  const std::lock_guard<std::mutex> lk(g_mpi);
-  int flag = 0;
-  check(MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
-  if (!flag) return false;
-  int n = 0;
-  check(MPI_Get_count(&st, MPI_BYTE, &n), "MPI_Get_count");
-  out.resize(static_cast<std::size_t>(n));
-  check(MPI_Recv(out.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
-  return true;
-}
-
-// Waits for a message by polling (Open MPI's blocking receive spins a core; a
-// waiting rank should not take one from the OpenMP threads). False when
-// `stop` is set first.
-bool wait_message(int source, std::vector<std::byte>& out, MPI_Status& st, const std::atomic<bool>* stop) {
-  int pause_us = 20;
-  for (;;) {
-    if (try_receive(source, MPI_ANY_TAG, out, st)) return true;
-    if (stop && stop->load()) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(pause_us));
-    pause_us = std::min(2 * pause_us, 2000);
-  }
-}
-
-// Trials per block: 4 per thread (as the single-process runner), at most kBlockBytes.
-std::int64_t block_for(int threads, std::size_t rec_bytes) {
-  const auto by_bytes = static_cast<std::int64_t>(kBlockBytes / std::max<std::size_t>(rec_bytes, 1));
-  return std::max<std::int64_t>(1, std::min<std::int64_t>(4 * std::max(threads, 1), by_bytes));
-}
-
-// Heartbeat period: a tenth of the rank timeout, at most 1 s.
-std::int64_t heartbeat_ms() {
-  return std::clamp<std::int64_t>(static_cast<std::int64_t>(g_rank_timeout * 100.0), 10, 1000);
-}
-
-std::string host_of(int rank) {
-  return rank >= 0 && static_cast<std::size_t>(rank) < g_world.hosts.size() ? g_world.hosts[static_cast<std::size_t>(rank)]
-                                                                           : std::string("?");
-}
-
-// Prints an error line now (rank 0's threads), remembering it so that the
-// command line's error_line does not print it a second time.
-void report_now(const std::string& message) {
-  {
-    const std::lock_guard<std::mutex> lk(g_reported_mutex);
-    g_reported = message;
-  }
-  std::fprintf(stderr, "navmc: error: %s\n", message.c_str());
-  std::fflush(stderr);
-}
 
 // ------------------------------------------------------------------ signals
 
@@ -239,257 +67,6 @@ void arm_stop_handler() {
   std::signal(SIGTERM, on_stop_signal);
 }
 
-// ------------------------------------------------------------------ workers
-
-struct WorkerStopped {};
-
-// Test hook (tests/mpi): NAVMC_TEST_HANG_RANK=r makes rank r stop responding
-// (no heartbeat, no work) after NAVMC_TEST_HANG_AFTER blocks or tasks
-// (default 1), as a rank on a frozen node would.
-bool hang_now(std::int64_t units_done) {
-  static const int rank = [] {
-    const char* v = std::getenv("NAVMC_TEST_HANG_RANK");
-    return v ? std::atoi(v) : -1;
-  }();
-  static const long after = [] {
-    const char* v = std::getenv("NAVMC_TEST_HANG_AFTER");
-    return v ? std::atol(v) : 1L;
-  }();
-  return rank == g_world.rank && units_done >= after;
-}
-
-// A worker's companion thread during a job: a heartbeat to rank 0 every
-// period, and the job's stop flag raised by kStop or by this process's signal.
-class Pulse {
- public:
-  Pulse(std::int64_t job, std::int64_t period_ms) : job_(job), period_(period_ms), thread_([this] { loop(); }) {}
-  Pulse(const Pulse&) = delete;
-  Pulse& operator=(const Pulse&) = delete;
-  ~Pulse() {
-    quit_.store(true);
-    thread_.join();
-  }
-  [[nodiscard]] std::atomic<bool>& stop() { return stop_; }
-  void count(std::int64_t n) { done_.fetch_add(n); }
-  void silence() { silent_.store(true); }  // test hook: the rank stops responding
-
- private:
-  void loop() {
-    auto last = Clock::now() - period_;  // the first heartbeat at once
-    std::vector<std::byte> msg;
-    while (!quit_.load()) {
-      if (stop_flag().load()) stop_.store(true);
-      if (!silent_.load()) {
-        try {
-          MPI_Status st;
-          if (try_receive(0, kStop, msg, st) && In(msg).i64() == job_) stop_.store(true);
-          if (Clock::now() - last >= period_) {
-            Out hb;
-            hb.i64(job_).i64(done_.load());
-            send(hb.bytes(), 0, kHeartbeat);
-            last = Clock::now();
-          }
-        } catch (const std::exception&) {
-          stop_.store(true);  // MPI failed: rank 0 is gone
-        }
-      }
-      std::this_thread::sleep_for(kPulseTick);
-    }
-  }
-  const std::int64_t job_;
-  const std::chrono::milliseconds period_;
-  std::atomic<bool> stop_{false}, quit_{false}, silent_{false};
-  std::atomic<std::int64_t> done_{0};
-  std::thread thread_;  // last: starts once the members above exist
-};
-
-std::int64_t g_units_done = 0;  // blocks and tasks this worker finished (hang_now)
-
-// Stops responding for good (hang_now); only a signal ends it.
-[[noreturn]] void hang(Pulse& pulse) {
-  pulse.silence();
-  while (!stop_flag().load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  throw WorkerStopped{};
-}
-
-// The answer to kStop: the trials of block [b0, b0 + n) that finished (n = 0: none).
-void send_partial(std::int64_t job, std::int64_t b0, std::int64_t n, const std::vector<analysis::TrialRecord>& recs,
-                  const std::vector<std::string>& failures, const analysis::EnsembleLayout* layout) {
-  Out head;
-  head.i64(job).i64(b0).i64(n);
-  std::vector<std::int64_t> finished;
-  for (std::int64_t i = 0; i < n; ++i) {
-    const auto& r = recs[static_cast<std::size_t>(i)];
-    const bool ok = failures[static_cast<std::size_t>(i)].empty() &&
-                    !(r.status == analysis::TrialStatus::diverged && r.diverged_epoch == engine::kTrialAborted);
-    head.i64(ok ? 1 : 0);
-    if (ok) finished.push_back(i);
-  }
-  std::vector<std::byte> out = std::move(head.bytes());
-  if (layout != nullptr && !finished.empty()) {
-    const std::size_t rb = record_bytes(*layout);
-    const std::size_t at = out.size();
-    out.resize(at + finished.size() * rb);
-    for (std::size_t k = 0; k < finished.size(); ++k)
-      encode_record(recs[static_cast<std::size_t>(finished[k])], *layout, out.data() + at + k * rb);
-  }
-  send(out, 0, kPartial);
-}
-
-// Runs the trials rank 0 assigns for one job until it says there are no more
-// (or stops the job: the finished trials of the current block go back first).
-void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>& truth, std::string& truth_of,
-               std::int64_t& job) {
-  In in(job_msg);
-  job = in.i64();
-  const std::int64_t first = in.i64();
-  (void)in.i64();  // count: rank 0 keeps to it
-  const int threads_asked = static_cast<int>(in.i64());
-  const std::int64_t period = in.i64();
-  const std::string yaml = in.str(), source = in.str();
-  Pulse pulse(job, period);
-  std::atomic<bool>& stop = pulse.stop();
-  const std::vector<analysis::TrialRecord> none;
-  const std::vector<std::string> no_failures;
-  auto stopped = [&] {  // the job ends here; a signal ends the process too
-    if (stop_flag().load()) throw WorkerStopped{};
-  };
-
-  const Scenario s = g_hooks.load_scenario(yaml, source);
-  if (s.resolved_yaml != yaml)
-    throw std::runtime_error("the scenario of rank 0 resolves differently here (another navmc version, or different "
-                             "preset files at " + source + "?)");
-  const std::string key = engine::truth_key(s);
-  if (!truth || key != truth_of) {
-    truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
-    truth_of = key;
-  }
-  const TrialContext ctx(s, *truth);
-  const analysis::EnsembleLayout& layout = ctx.layout;
-  const std::size_t rb = record_bytes(layout);
-  const int threads = engine::resolve_threads(threads_asked);
-  const std::int64_t block = block_for(threads, rb);
-  {
-    Out req;
-    req.i64(job).i64(block);
-    send(req.bytes(), 0, kRequest);
-  }
-  std::vector<analysis::TrialRecord> recs(static_cast<std::size_t>(block));
-  std::vector<analysis::TrialRecord*> slots;
-  for (auto& r : recs) {
-    r.resize(layout);
-    slots.push_back(&r);
-  }
-  std::vector<std::string> failures(recs.size());
-  std::vector<std::byte> msg, result;
-  for (;;) {
-    MPI_Status st;
-    if (!wait_message(0, msg, st, &stop) || st.MPI_TAG == kStop) {
-      send_partial(job, 0, 0, none, no_failures, nullptr);
-      return stopped();
-    }
-    if (st.MPI_TAG != kAssign) throw std::runtime_error("MPI: unexpected message " + std::to_string(st.MPI_TAG));
-    In a(msg);
-    if (a.i64() != job) throw std::runtime_error("MPI: block of another job");
-    const std::int64_t b0 = a.i64(), n = a.i64();
-    if (n == 0) return;
-    if (n < 0 || n > block) throw std::runtime_error("MPI: bad block length " + std::to_string(n));
-    if (hang_now(g_units_done)) hang(pulse);
-    engine::run_block(ctx, first + b0, n, slots.data(), failures.data(), threads, &stop);
-    if (stop.load()) {
-      send_partial(job, b0, n, recs, failures, &layout);
-      return stopped();
-    }
-    for (std::int64_t i = 0; i < n; ++i)
-      if (!failures[static_cast<std::size_t>(i)].empty())
-        throw std::runtime_error("trial " + std::to_string(first + b0 + i) + ": " +
-                                 failures[static_cast<std::size_t>(i)]);
-    Out head;
-    head.i64(job).i64(b0).i64(n);
-    result = std::move(head.bytes());
-    const std::size_t at = result.size();
-    result.resize(at + static_cast<std::size_t>(n) * rb);
-    for (std::int64_t i = 0; i < n; ++i)
-      encode_record(recs[static_cast<std::size_t>(i)], layout, result.data() + at + static_cast<std::size_t>(i) * rb);
-    send(result, 0, kResult);
-    pulse.count(n);
-    ++g_units_done;
-  }
-}
-
-// Runs one task (a sweep point) with the process's run_task hook.
-void serve_task(const std::vector<std::byte>& task_msg, std::int64_t& job) {
-  In in(task_msg);
-  job = in.i64();
-  const std::int64_t index = in.i64();
-  const std::int64_t period = in.i64();
-  const std::string payload = in.str();
-  std::string result;
-  {
-    Pulse pulse(job, period);
-    if (hang_now(g_units_done)) hang(pulse);
-    result = g_hooks.run_task(payload, &pulse.stop());
-    if (pulse.stop().load()) result.clear();  // cut short: the task is not finished
-  }
-  Out r;
-  r.i64(job).i64(index).i64(result.empty() ? 0 : 1).str(result);
-  send(r.bytes(), 0, kTaskResult);
-  ++g_units_done;
-  if (stop_flag().load()) throw WorkerStopped{};
-}
-
-// After a stop, a worker waits for rank 0's kQuit: rank 0 may still be
-// gathering and writing, and a rank that leaves makes Open MPI kill the others
-// at once. SIGKILL (or a minute) ends the wait if rank 0 is gone.
-int await_quit() {
-  const auto until = Clock::now() + std::chrono::seconds(60);
-  std::vector<std::byte> msg;
-  while (Clock::now() < until) {
-    MPI_Status st;
-    try {
-      if (try_receive(0, kQuit, msg, st)) {
-        g_world.quit_received = true;
-        return static_cast<int>(In(msg).i64());
-      }
-    } catch (const std::exception&) {
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return g_hooks.exit_interrupted;
-}
-
-// A worker rank: jobs and tasks until kQuit.
-int serve() {
-  std::optional<sim::Truth> truth;
-  std::string truth_of;
-  std::vector<std::byte> msg;
-  for (;;) {
-    MPI_Status st;
-    if (!wait_message(0, msg, st, &stop_flag())) return await_quit();
-    if (st.MPI_TAG == kQuit) {
-      In q(msg);
-      return static_cast<int>(q.i64());
-    }
-    if (st.MPI_TAG != kJob && st.MPI_TAG != kTask) continue;  // a kStop after the work it meant was sent
-    std::int64_t job = -1;
-    try {
-      if (st.MPI_TAG == kJob) serve_job(msg, truth, truth_of, job);
-      else serve_task(msg, job);
-    } catch (const WorkerStopped&) {
-      return await_quit();
-    } catch (const std::exception& e) {
-      Out err;
-      err.i64(job).str(e.what());
-      try {
-        send(err.bytes(), 0, kError);
-      } catch (const std::exception&) {
-        return g_hooks.exit_runtime;  // rank 0 is gone; Open MPI ends the job
-      }
-    }
-  }
-}
-
 // ------------------------------------------------------------------ rank 0
 
 // What rank 0's coordinator knows of each worker during a run.
@@ -508,7 +85,7 @@ std::string lost_message(int w, double silent, const Peer& p, const char* unit) 
   std::snprintf(buf, sizeof buf,
                 "MPI rank %d on %s sent nothing for %.0f s (--rank-timeout %g s) after %lld %s: declared lost; "
                 "keeping what the other ranks finished",
-                w, host_of(w).c_str(), silent, g_rank_timeout, static_cast<long long>(p.done), unit);
+                w, host_of(w).c_str(), silent, g_world.rank_timeout, static_cast<long long>(p.done), unit);
   return buf;
 }
 
@@ -518,7 +95,7 @@ int silent_peer(const std::vector<Peer>& peers, bool (*at_work)(const Peer&), do
   for (std::size_t w = 1; w < peers.size(); ++w) {
     if (peers[w].lost || !at_work(peers[w])) continue;
     silent = std::chrono::duration<double>(now - peers[w].heard).count();
-    if (silent > g_rank_timeout) return static_cast<int>(w);
+    if (silent > g_world.rank_timeout) return static_cast<int>(w);
   }
   return 0;
 }
@@ -662,17 +239,17 @@ void coordinate(const std::shared_ptr<Shared>& shared, std::int64_t job, std::si
         }
         const auto deadline = Clock::now() + kDrain;
         while (left > 0 && Clock::now() < deadline) {
-          MPI_Status st;
-          if (!try_receive(MPI_ANY_SOURCE, MPI_ANY_TAG, msg, st)) {
+          Envelope st;
+          if (!try_receive(kAnySource, kAnyTag, msg, st)) {
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
             continue;
           }
-          const int w = st.MPI_SOURCE;
+          const int w = st.source;
           In in(msg);
           if (in.i64() != job || !awaiting[static_cast<std::size_t>(w)]) continue;
-          if (st.MPI_TAG == kResult) take_records(in, w, false);
-          if (st.MPI_TAG == kPartial || st.MPI_TAG == kError) {
-            if (st.MPI_TAG == kPartial) take_records(in, w, true);
+          if (st.tag == kResult) take_records(in, w, false);
+          if (st.tag == kPartial || st.tag == kError) {
+            if (st.tag == kPartial) take_records(in, w, true);
             awaiting[static_cast<std::size_t>(w)] = 0;
             --left;
           }
@@ -694,8 +271,8 @@ void coordinate(const std::shared_ptr<Shared>& shared, std::int64_t job, std::si
         sh.cv.notify_all();
         continue;
       }
-      MPI_Status st;
-      if (!try_receive(MPI_ANY_SOURCE, MPI_ANY_TAG, msg, st)) {
+      Envelope st;
+      if (!try_receive(kAnySource, kAnyTag, msg, st)) {
         for (int w = 1; w < size; ++w)
           if (peers[static_cast<std::size_t>(w)].parked && !peers[static_cast<std::size_t>(w)].lost) try_assign(w);
         std::this_thread::sleep_for(std::chrono::microseconds(pause_us));
@@ -703,17 +280,17 @@ void coordinate(const std::shared_ptr<Shared>& shared, std::int64_t job, std::si
         continue;
       }
       pause_us = 20;
-      const int w = st.MPI_SOURCE;
+      const int w = st.source;
       Peer& p = peers[static_cast<std::size_t>(w)];
       In in(msg);
       const std::int64_t msg_job = in.i64();
       if (p.lost) continue;  // a lost rank that woke up: its work is already redone
       p.heard = Clock::now();
-      if (st.MPI_TAG == kHeartbeat) {
+      if (st.tag == kHeartbeat) {
         if (msg_job == job) p.done = in.i64();
         continue;  // a heartbeat of an earlier job is stale
       }
-      if (st.MPI_TAG == kError) {
+      if (st.tag == kError) {
         const std::string text = in.str();
         std::lock_guard<std::mutex> lk(sh.m);
         sh.error = text + " (MPI rank " + std::to_string(w) + " on " + host_of(w) + ")";
@@ -721,16 +298,16 @@ void coordinate(const std::shared_ptr<Shared>& shared, std::int64_t job, std::si
         return;
       }
       if (msg_job != job) throw std::runtime_error("MPI: message of another job from rank " + std::to_string(w));
-      if (st.MPI_TAG == kRequest) {
+      if (st.tag == kRequest) {
         // A window of at least two blocks per rank keeps every rank busy.
         const std::int64_t asked = in.i64();
         p.want = std::max<std::int64_t>(1, std::min(asked, sh.window / (2 * size)));
         try_assign(w);
-      } else if (st.MPI_TAG == kResult) {
+      } else if (st.tag == kResult) {
         take_records(in, w, false);
         try_assign(w);
       } else {
-        throw std::runtime_error("MPI: unexpected message " + std::to_string(st.MPI_TAG) + " from rank " +
+        throw std::runtime_error("MPI: unexpected message " + std::to_string(st.tag) + " from rank " +
                                  std::to_string(w));
       }
     }
@@ -991,15 +568,15 @@ void coordinate_tasks(const std::shared_ptr<TaskShared>& shared, std::int64_t jo
         }
         const auto deadline = Clock::now() + kDrain;
         while (busy() && Clock::now() < deadline) {
-          MPI_Status st;
-          if (!try_receive(MPI_ANY_SOURCE, MPI_ANY_TAG, msg, st)) {
+          Envelope st;
+          if (!try_receive(kAnySource, kAnyTag, msg, st)) {
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
             continue;
           }
           In in(msg);
           if (in.i64() != job) continue;
-          if (st.MPI_TAG == kTaskResult) take_result(in, st.MPI_SOURCE);
-          if (st.MPI_TAG == kError) peers[static_cast<std::size_t>(st.MPI_SOURCE)].task = -1;
+          if (st.tag == kTaskResult) take_result(in, st.source);
+          if (st.tag == kError) peers[static_cast<std::size_t>(st.source)].task = -1;
         }
         g_world.stop_answered = !busy();
         break;
@@ -1016,31 +593,31 @@ void coordinate_tasks(const std::shared_ptr<TaskShared>& shared, std::int64_t jo
         sh.cv.notify_all();
         continue;
       }
-      MPI_Status st;
-      if (!try_receive(MPI_ANY_SOURCE, MPI_ANY_TAG, msg, st)) {
+      Envelope st;
+      if (!try_receive(kAnySource, kAnyTag, msg, st)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
-      const int w = st.MPI_SOURCE;
+      const int w = st.source;
       Peer& p = peers[static_cast<std::size_t>(w)];
       In in(msg);
       const std::int64_t msg_job = in.i64();
       if (p.lost || msg_job != job) continue;  // a lost rank that woke up, or a stale heartbeat
       p.heard = Clock::now();
-      if (st.MPI_TAG == kHeartbeat) {
+      if (st.tag == kHeartbeat) {
         p.done = in.i64();
-      } else if (st.MPI_TAG == kError) {
+      } else if (st.tag == kError) {
         const std::string text = in.str();
         std::lock_guard<std::mutex> lk(sh.m);
         sh.error = text + " (MPI rank " + std::to_string(w) + " on " + host_of(w) + ")";
         sh.no_more = true;
         sh.cv.notify_all();
         break;
-      } else if (st.MPI_TAG == kTaskResult) {
+      } else if (st.tag == kTaskResult) {
         take_result(in, w);
         assign(w);
       } else {
-        throw std::runtime_error("MPI: unexpected message " + std::to_string(st.MPI_TAG) + " from rank " +
+        throw std::runtime_error("MPI: unexpected message " + std::to_string(st.tag) + " from rank " +
                                  std::to_string(w));
       }
     }
@@ -1128,94 +705,10 @@ const MpiTaskScheduler g_task_scheduler;
 
 }  // namespace
 
-bool already_reported(const std::string& message) {
-  const std::lock_guard<std::mutex> lk(g_reported_mutex);
-  return !g_reported.empty() && message == g_reported;
-}
-
 const engine::Scheduler* scheduler() { return g_world.size > 1 && g_world.rank == 0 ? &g_scheduler : nullptr; }
 
 const engine::TaskScheduler* task_scheduler() {
   return g_world.size > 1 && g_world.rank == 0 ? &g_task_scheduler : nullptr;
-}
-
-void set_rank_timeout(double seconds) { g_rank_timeout = seconds; }
-
-int run_process(int argc, char** argv, const ProcessHooks& hooks) {
-  g_hooks = hooks;
-  int provided = 0;
-  if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
-    std::fprintf(stderr, "navmc: error: MPI: MPI_Init_thread failed\n");
-    return g_hooks.exit_runtime;
-  }
-  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
-  MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
-  if (g_world.size > 1 && provided < MPI_THREAD_SERIALIZED) {
-    if (g_world.rank == 0)
-      std::fprintf(stderr, "navmc: error: MPI: the library does not provide MPI_THREAD_SERIALIZED\n");
-    MPI_Abort(MPI_COMM_WORLD, g_hooks.exit_runtime);
-    return g_hooks.exit_runtime;
-  }
-  {  // every rank's host, for the lost-rank message
-    char name[MPI_MAX_PROCESSOR_NAME] = {};
-    int len = 0;
-    MPI_Get_processor_name(name, &len);
-    std::vector<char> all(static_cast<std::size_t>(g_world.size) * MPI_MAX_PROCESSOR_NAME, '\0');
-    MPI_Gather(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, all.data(), MPI_MAX_PROCESSOR_NAME, MPI_CHAR, 0, MPI_COMM_WORLD);
-    for (int r = 0; r < g_world.size; ++r)
-      g_world.hosts.emplace_back(all.data() + static_cast<std::size_t>(r) * MPI_MAX_PROCESSOR_NAME);
-  }
-  int status = g_hooks.exit_ok;
-  if (g_world.rank == 0) {
-    status = g_hooks.command_main(argc, argv);
-    if (g_world.size > 1) {
-      std::fflush(stdout);
-      std::fflush(stderr);
-      if (stop_flag().load()) {  // stopped: the finished work is written; the workers wait for this
-        if (g_world.coordinator_stuck) std::_Exit(status);  // MPI is blocked: leave without it
-        for (int w = 1; w < g_world.size; ++w) {
-          Out q;
-          q.i64(status);
-          try {
-            send(q.bytes(), w, kQuit);
-          } catch (const std::exception&) {  // a dead rank
-          }
-        }
-        // Every rank answered the stop: end the job normally (mpirun then exits
-        // at once). Otherwise a rank may be dead: leave without MPI_Finalize.
-        if (!g_world.stop_answered) return status;
-        MPI_Finalize();
-        return status;
-      }
-      if (g_world.dirty) {  // workers may be mid-block, blocked sending, or lost: end them
-        MPI_Abort(MPI_COMM_WORLD, status);
-        return status;
-      }
-      for (int w = 1; w < g_world.size; ++w) {
-        Out q;
-        q.i64(status);
-        try {
-          send(q.bytes(), w, kQuit);
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "navmc: error: %s\n", e.what());
-          MPI_Abort(MPI_COMM_WORLD, g_hooks.exit_runtime);
-          return g_hooks.exit_runtime;
-        }
-      }
-    }
-  } else {
-    g_hooks.install_signal_handlers();
-    try {
-      status = serve();
-    } catch (const std::exception& e) {  // MPI failed: rank 0 (or Open MPI) ends the job
-      std::fprintf(stderr, "navmc: error: rank %d: %s\n", g_world.rank, e.what());
-      return g_hooks.exit_runtime;
-    }
-    if (stop_flag().load() && !g_world.quit_received) return status;
-  }
-  MPI_Finalize();
-  return status;
 }
 
 }  // namespace navmc::mpi
