@@ -6,9 +6,9 @@ target_include_directories(navmc_record_codec PUBLIC $<BUILD_INTERFACE:${PROJECT
 target_link_libraries(navmc_record_codec PUBLIC navmc::analysis PRIVATE $<BUILD_INTERFACE:navmc_options>)
 if(NAVMC_MPI)
   # navmc_mpi: the MPI process (rank 0 runs the command, the others serve trials) and its Scheduler.
-  # transport: the messages and heartbeats; worker: the other ranks; schedulers: rank 0's side
-  # of a run; process: start and end.
-  add_library(navmc_mpi transport.cpp worker.cpp schedulers.cpp process.cpp)
+  # transport: the messages and heartbeats; worker: the other ranks; coordinator: rank 0's
+  # coordinator thread (stops, lost ranks), shared by the trial and task schedulers; process: start and end.
+  add_library(navmc_mpi transport.cpp worker.cpp coordinator.cpp trial_scheduler.cpp task_scheduler.cpp process.cpp)
   add_library(navmc::mpi ALIAS navmc_mpi)
   target_link_libraries(navmc_mpi PUBLIC navmc::engine PRIVATE navmc_record_codec navmc::analysis_io MPI::MPI_CXX navmc_options)
 endif()
