@@ -29,7 +29,7 @@
 // mpirun, scancel, a Slurm time limit, a rank that died) with SIGTERM to every
 // rank and SIGKILL odls_base_sigkill_timeout later (1 s by default). Rank 0's
 // handler raises the stop flag; its coordinator sends kStop to every rank at
-// work and, for at most kDrain (0.5 s), gathers what they finished (whole
+// work and, for at most kDrain (0.3 s), gathers what they finished (whole
 // blocks, and the finished trials of the block they were in); rank 0 then adds
 // every trial that continues the run in trial order and the command writes
 // them as a single process does, marked incomplete. A sweep keeps its finished
@@ -46,6 +46,13 @@
 // Tasks (a sweep's points, engine/tasks.hpp) go out one at a time to whichever
 // rank is free, rank 0 included; each runs a whole point with its threads
 // (ProcessHooks::run_task) and sends back its bytes.
+//
+// The code (only this header is public): transport.hpp (the messages, send and
+// receive, heartbeats), worker.cpp (the other ranks), coordinator.hpp (rank
+// 0's coordinator thread: the stop that gathers, lost ranks, failures; one
+// loop shared by both schedulers), trial_scheduler.cpp (MpiScheduler),
+// task_scheduler.cpp (MpiTaskScheduler), process.cpp (start-up and the job's
+// end), record_codec.hpp (a record as bytes).
 #pragma once
 
 #include <atomic>

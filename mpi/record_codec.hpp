@@ -1,7 +1,7 @@
 // A TrialRecord as a flat byte buffer, for moving trials between MPI ranks
-// (mpi/distributed.cpp). The layout fixes every size, so a record is
-// record_bytes(layout) bytes: a header of integers, then the doubles of every
-// error, variance, NEES and NIS array in layout order, copied bit for bit
+// (mpi/worker.cpp, mpi/trial_scheduler.cpp). The layout fixes every size, so a
+// record is record_bytes(layout) bytes: a header of integers, then the doubles
+// of every error, variance, NEES and NIS array in layout order, copied bit for bit
 // (NaN payloads included), so a decoded record adds to the statistics exactly
 // as the original would. No MPI here: the codec is tested in every build.
 #pragma once
