@@ -117,3 +117,15 @@ set_tests_properties(fuzz_replay PROPERTIES TIMEOUT 300)
 add_test(NAME fuzz_regressions_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_regressions.sh
   $<TARGET_FILE:navmc> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 set_tests_properties(fuzz_regressions_check PROPERTIES TIMEOUT 300)
+
+# ---- docs: every relative link in README.md and docs/*.md resolves (files and
+# #anchors), and every EQUATIONS.md "Section" citation in the sources names a
+# heading of docs/EQUATIONS.md; the second test runs the same check on a fixture
+# of broken links and must find exactly the ones listed in its expected.txt.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs_links
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_links_detects_broken
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+          --root ${CMAKE_CURRENT_SOURCE_DIR}/docs/fixtures/broken --expect-fail)
+set_tests_properties(docs_links docs_links_detects_broken PROPERTIES TIMEOUT 60)
