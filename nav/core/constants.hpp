@@ -1,5 +1,5 @@
 // WGS-84 and Earth-rotation constants, and named unit conversions to SI.
-// Sources: EQUATIONS.md "Frames and symbols"; Groves (2013) Table 2.1.
+// Sources: docs/EQUATIONS.md "Frames and symbols"; Groves (2013) Table 2.1.
 #pragma once
 
 #include <numbers>

@@ -1,6 +1,6 @@
 // WGS-84 Earth model: geodetic <-> ECEF, local NED frame, radii of curvature,
 // Somigliana surface gravity, Groves' J2 gravity model in ECEF.
-// Groves (2013) sections 2.4 and 2.4.7; EQUATIONS.md "ECEF strapdown".
+// Groves (2013) sections 2.4 and 2.4.7; docs/EQUATIONS.md "ECEF strapdown mechanization".
 #pragma once
 
 #include <Eigen/Core>

@@ -19,7 +19,7 @@ inline Matrix3d skew(const Vector3d& a) {
 }
 
 /// Rotation matrix of the rotation vector phi (Rodrigues, Groves 2.23 /
-/// EQUATIONS.md attitude update); series form for |phi| < 1e-4 keeps full
+/// docs/EQUATIONS.md attitude update); series form for |phi| < 1e-4 keeps full
 /// double precision for tiny angles.
 Matrix3d exp_so3(const Vector3d& phi);
 

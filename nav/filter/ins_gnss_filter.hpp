@@ -2,7 +2,7 @@
 // open loop, templated on a state capacity (error_state.hpp), with 15, 21, 33 or 42 estimated states, optional Gauss-Markov
 // bias states, receiver clock states (tight coupling), land-vehicle states
 // and aids (odometer, NHC, ZUPT, ZARU: nav/aiding/land_vehicle.hpp), and
-// optional Schmidt consider states (EQUATIONS.md "Integration
+// optional Schmidt consider states (docs/EQUATIONS.md "Integration
 // architectures", seed (16)-(29)).
 //
 // * State and sign conventions: nav/ins/error_state.hpp (errors "estimated

@@ -1,6 +1,6 @@
 // Generic fixed-size Kalman filter core: prediction and the Joseph-form
 // measurement update with an optional chi-square gate
-// (seed (17)-(21) open loop, (22)-(26) closed loop; EQUATIONS.md "Kalman filter").
+// (seed (17)-(21) open loop, (22)-(26) closed loop; docs/EQUATIONS.md "Kalman filter").
 // Every function works in place on caller-owned storage, for any state size N
 // and measurement size M, without heap allocation. The gain is obtained by
 // triangular solves with the Cholesky factor of S (never an explicit inverse).

@@ -1,5 +1,5 @@
 // Loosely coupled GNSS measurement models: position and velocity of the
-// antenna with a lever arm (Groves 14.3.1; EQUATIONS.md "Kalman filter").
+// antenna with a lever arm (Groves 14.3.1; docs/EQUATIONS.md "Kalman filter").
 //
 // Innovations (measured minus predicted from the INS):
 //   z_r = r_GNSS - r^_INS - C^_b_e l_ba_b

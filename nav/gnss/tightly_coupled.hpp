@@ -1,5 +1,5 @@
 // Tightly coupled GNSS measurement models: the pseudorange and the
-// pseudo-range rate of one satellite (Groves 14.3.3; EQUATIONS.md "Kalman
+// pseudo-range rate of one satellite (Groves 14.3.3; docs/EQUATIONS.md "Kalman
 // filter"), predicted from the INS at the antenna (lever arm, Groves 14.3.1)
 // and the filter's receiver clock estimate (nav/gnss/ranging.hpp: Sagnac-
 // corrected range, range rate (8.44)).

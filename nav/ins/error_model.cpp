@@ -68,7 +68,7 @@ LinearizationPoint linearization_point(const NavState& ins, const ImuIncrement& 
 
 Matrix3d gravity_gradient_model(const Vector3d& r_eb_e, GravityGradient model) {
   if (model == GravityGradient::full) return gravity_gradient_ecef(r_eb_e);
-  // Groves 14.2.3 / EQUATIONS.md "Error-state model": radial term only, F23 = (2 g0 / r_eS) u u^T.
+  // Groves 14.2.3 / docs/EQUATIONS.md "Error-state model": radial term only, F23 = (2 g0 / r_eS) u u^T.
   const Geodetic g = ecef_to_geodetic(r_eb_e);
   const double g0 = somigliana_gravity(g.latitude);
   const double r_eS = geocentric_surface_radius(g.latitude);

@@ -22,7 +22,7 @@
 //   (first-order Gauss-Markov bias states, seed (14), (15)).
 //   F_xa(f) = [I, diag(f), offdiag(f)] restricted to the state set: column for
 //   M_ij (i != j) is e_i f_j. A = I when no scale-factor / cross-coupling
-//   estimate is applied, which is F_xa of EQUATIONS.md exactly; with a non-zero
+//   estimate is applied, which is F_xa of docs/EQUATIONS.md exactly; with a non-zero
 //   M^ the factor A keeps F the exact Jacobian of the corrected mechanization.
 //   G: attitude <- C^ A_g w_g, velocity <- C^ A_a w_a, sensor states <- their
 //   driving noise (Gauss-Markov driving PSD 2 sigma^2 / tau).

@@ -2,7 +2,7 @@
 // one pair of functions that define the navigation-error sign for everyone
 // (the filter's feedback AND the Monte-Carlo analysis).
 //
-// Conventions (EQUATIONS.md "Error-state model", seed (16), Groves 14.2.3):
+// Conventions (docs/EQUATIONS.md "Error-state model", seed (16), Groves 14.2.3):
 //
 // * Layout of dx (ECEF, SI):
 //     att  0..2   dpsi_eb_e   attitude error [rad]

@@ -1,5 +1,5 @@
 // ECEF strapdown inertial mechanization, precise form (Groves 5.2-5.3,
-// EQUATIONS.md "ECEF strapdown mechanization").
+// docs/EQUATIONS.md "ECEF strapdown mechanization").
 #pragma once
 
 #include <Eigen/Core>
@@ -25,11 +25,11 @@ struct ImuIncrement {
   Vector3d dv_ib_b = Vector3d::Zero();      // [m/s]
 };
 
-/// Earth rotation over dt: C_{e-}^{e+} (EQUATIONS.md attitude update).
+/// Earth rotation over dt: C_{e-}^{e+} (docs/EQUATIONS.md attitude update).
 Matrix3d earth_rotation(double dt);
 
 /// C_bbar_e, the interval-average body-to-ECEF attitude that resolves the
-/// specific-force increment (EQUATIONS.md, Groves 5.84 in ECEF).
+/// specific-force increment (docs/EQUATIONS.md, Groves 5.84 in ECEF).
 Matrix3d average_attitude(const Matrix3d& C_b_e_old, const Vector3d& dtheta_ib_b, double dt);
 
 /// One mechanization step over dt [s] (> 0; negative dt integrates backward):

@@ -106,7 +106,7 @@ ImuSensor::ImuSensor(const ImuSpec& spec, const ImuErrors& errors, double dt, co
   sd_arw_ = g.noise * sqrt_dt;
   noise_on_ = !(sd_vrw_.isZero(0.0) && sd_arw_.isZero(0.0));
 
-  // Gauss-Markov: exact discrete recursion (EQUATIONS.md "Discretization").
+  // Gauss-Markov: exact discrete recursion (docs/EQUATIONS.md "Discretization").
   auto gm = [&](const GaussMarkovTerm& t, double& phi, Vector3d& drive) {
     if (t.sigma.isZero(0.0)) {
       phi = 0.0;

@@ -20,7 +20,7 @@
 //    K^2 dt^2 / (6 tau) (0.1 ppm of it at tau = 3 s, dt = 0.01 s), that of a
 //    sampled Gauss-Markov from the continuous form by O(dt / tau).
 //  * Gauss-Markov: exact discrete recursion b(k+1) = e^(-dt/T) b(k) +
-//    sigma sqrt(1 - e^(-2 dt/T)) n (EQUATIONS.md "Discretization"); the
+//    sigma sqrt(1 - e^(-2 dt/T)) n (docs/EQUATIONS.md "Discretization"); the
 //    initial state is drawn from the stationary N(0, sigma^2) once per trial.
 //  * Random walk: b(k+1) = b(k) + K sqrt(dt) n, starting at zero (the
 //    turn-on part carries the initial bias).

@@ -9,7 +9,7 @@
 // obtained by inverting the mechanization over that interval:
 //   dtheta_ib_b(k) = log( C_b_e(k)^T C_{e-}^{e+}(dt)^T C_b_e(k+1) )       (attitude update inverted)
 //   dv_ib_b(k)     = C_bbar_e^-1 [ v(k+1) - v(k) - (g(r(k)) - 2 Omega_ie v(k)) dt ]  (velocity update inverted)
-// (EQUATIONS.md "ECEF strapdown mechanization"; C_bbar_e = nav::average_attitude
+// (docs/EQUATIONS.md "ECEF strapdown mechanization"; C_bbar_e = nav::average_attitude
 // of C_b_e(k) and dtheta). Feeding them to nav::mechanize from state(0)
 // reproduces state(k) to rounding: measured over 1 h at 100 Hz, 0 m / 1e-15 rad
 // at rest and 2.8e-5 m / 4.9e-12 rad for a car driving figure eights; over a
