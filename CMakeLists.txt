@@ -49,6 +49,8 @@ add_subdirectory(nav)
 add_subdirectory(analysis)
 add_subdirectory(sim)
 add_subdirectory(engine)
+add_subdirectory(config)
+add_subdirectory(study)
 add_subdirectory(mpi)
 add_subdirectory(app)
 

@@ -1,23 +1,9 @@
-# app/: the command line. navmc_config: the configuration language (units,
-# the YAML node with file:line errors, the section parsers: the only yaml-cpp
-# code); navmc_cli: loading scenarios, the subcommands, tables, progress;
-# navmc: the executable (the only CLI11 code).
-add_library(navmc_config
-  config/units.cpp
-  config/node.cpp
-  config/sensors_config.cpp
-  config/vehicle_config.cpp
-  config/trajectory_config.cpp
-  config/checks_config.cpp
-)
-add_library(navmc::config ALIAS navmc_config)
-target_include_directories(navmc_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(navmc_config PUBLIC navmc::sim yaml-cpp PRIVATE $<BUILD_INTERFACE:navmc_options>)
-
+# app/: the command line. navmc_cli: the subcommands (run, check, allan and
+# --fit, budget, export, replay, sweep, plot), their tables and progress, and
+# the report of the checks; navmc_bench_harness: `navmc bench` (timing runs,
+# child processes for the memory runs); navmc: the executable (the only
+# CLI11 code). The loader is config/'s, the sweeps' pieces study/'s.
 add_library(navmc_cli
-  scenario.cpp
-  effective.cpp
-  lint.cpp
   check_report.cpp
   run.cpp
   budget.cpp
@@ -25,19 +11,19 @@ add_library(navmc_cli
   allan_fit.cpp
   commands.cpp
   sweep.cpp
-  sweep_definition.cpp
-  sweep_table.cpp
-  bench.cpp
 )
 add_library(navmc::cli ALIAS navmc_cli)
 target_include_directories(navmc_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
-target_link_libraries(navmc_cli PUBLIC navmc::config navmc::engine navmc::analysis_io PRIVATE navmc_options)
-target_compile_definitions(navmc_cli PUBLIC
-  NAVMC_DEFAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  NAVMC_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
+target_link_libraries(navmc_cli PUBLIC navmc::study navmc::config navmc::engine navmc::analysis_io PRIVATE yaml-cpp navmc_options)
+target_compile_definitions(navmc_cli PRIVATE NAVMC_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
+
+# The bench harness: its own target, linked by the executable.
+add_library(navmc_bench_harness bench/bench.cpp)
+target_link_libraries(navmc_bench_harness PUBLIC navmc::cli PRIVATE navmc_options)
+target_compile_definitions(navmc_bench_harness PRIVATE NAVMC_DEFAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
 add_executable(navmc main.cpp)
-target_link_libraries(navmc PRIVATE navmc::cli CLI11::CLI11 navmc_options)
+target_link_libraries(navmc PRIVATE navmc::cli navmc_bench_harness CLI11::CLI11 navmc_options)
 set_target_properties(navmc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
 
 # MPI (issue 11, -DNAVMC_MPI=ON): the same navmc with mpi/ linked in; the

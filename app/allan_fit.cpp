@@ -22,8 +22,8 @@
 #include "analysis/io/run_file.hpp"
 #include "analysis/io/temp_file.hpp"
 #include "app/commands.hpp"
-#include "app/config/node.hpp"
-#include "app/config/units.hpp"
+#include "config/node.hpp"
+#include "config/units.hpp"
 #include "navmc/version.hpp"
 
 namespace navmc::app {

@@ -18,10 +18,10 @@
 #include "analysis/io/temp_file.hpp"
 #include "analysis/metrics/checks.hpp"
 #include "app/check_report.hpp"
-#include "app/config/checks_config.hpp"
-#include "app/lint.hpp"
+#include "config/checks_config.hpp"
+#include "config/lint.hpp"
 #include "app/run.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #ifdef NAVMC_MPI
 #include "mpi/distributed.hpp"
 #endif

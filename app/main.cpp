@@ -5,11 +5,11 @@
 #include <string>
 
 #include "app/allan_fit.hpp"
-#include "app/bench.hpp"
+#include "app/bench/bench.hpp"
 #include "app/commands.hpp"
 #include "app/interop.hpp"
 #include "app/run.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "app/sweep.hpp"
 #include "navmc/version.hpp"
 #ifdef NAVMC_MPI  // MPI hook (issue 11), -DNAVMC_MPI=ON only

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "analysis/io/run_file.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "engine/ensemble.hpp"
 #include "engine/tasks.hpp"
 #include "sim/trajectory/truth.hpp"

@@ -49,13 +49,15 @@ navmc_test(test_allan_fit SOURCES analysis/test_allan_fit.cpp LIBS navmc::cli)
 navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cpp LIBS navmc::analysis)
 
 # ---- engine/: beliefs, trials, the ensemble against theory
-navmc_test(test_engine SOURCES engine/test_beliefs.cpp engine/test_engine.cpp engine/test_satellites.cpp
-  engine/test_land_vehicle.cpp LIBS navmc::cli)
+# The beliefs need a loaded scenario only; the ensemble tests run the command line's run (cmd_run, run_monte_carlo).
+navmc_test(test_beliefs SOURCES engine/test_beliefs.cpp LIBS navmc::config navmc::engine)
+navmc_test(test_engine SOURCES engine/test_engine.cpp engine/test_satellites.cpp engine/test_land_vehicle.cpp
+  LIBS navmc::cli)
 # The covariance analysis against a matched filter, closed forms and Monte Carlo.
-navmc_test(test_covariance SOURCES engine/test_covariance.cpp LIBS navmc::cli)
+navmc_test(test_covariance SOURCES engine/test_covariance.cpp LIBS navmc::config navmc::engine)
 
 # ---- mpi/: the record codec and scenario round trip of the MPI build, in every build
-navmc_test(test_record_codec SOURCES mpi/test_record_codec.cpp LIBS navmc::cli navmc_record_codec)
+navmc_test(test_record_codec SOURCES mpi/test_record_codec.cpp LIBS navmc::config navmc::engine navmc_record_codec)
 
 # ---- app/: the configuration language and the command line
 navmc_test(test_config SOURCES app/test_config.cpp LIBS navmc::config)
@@ -65,8 +67,8 @@ navmc_test(test_trajectory_config SOURCES app/test_trajectory_config.cpp LIBS na
 navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::cli)
 # Interop: export then replay, the KF-GINS formats, bad input (issue 21).
 navmc_test(test_interop SOURCES app/test_interop.cpp LIBS navmc::cli)
-navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::cli)
-navmc_test(test_lint SOURCES app/test_lint.cpp LIBS navmc::cli)
+navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::config)
+navmc_test(test_lint SOURCES app/test_lint.cpp LIBS navmc::config)
 # Consistency gate: parsing and evaluation, then the real binary.
 navmc_test(test_checks SOURCES app/test_checks.cpp LIBS navmc::cli)
 add_test(NAME check_gate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/check_gate.sh $<TARGET_FILE:navmc>
@@ -107,7 +109,7 @@ add_dependencies(test_reliability navmc)
 # The fuzz target without libFuzzer: replays every regression, the seeds, the
 # malformed scenarios and the shipped scenarios (ASan + UBSan in the sanitizer build).
 add_executable(fuzz_replay fuzz/fuzz_scenario.cpp fuzz/replay_main.cpp)
-target_link_libraries(fuzz_replay PRIVATE navmc::cli navmc_options)
+target_link_libraries(fuzz_replay PRIVATE navmc::config navmc_options)
 target_compile_definitions(fuzz_replay PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME fuzz_replay COMMAND fuzz_replay
   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds

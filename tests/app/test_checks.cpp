@@ -14,8 +14,8 @@
 #include "analysis/metrics/chi_square.hpp"
 #include "analysis/metrics/checks.hpp"
 #include "app/check_report.hpp"
-#include "app/config/checks_config.hpp"
-#include "app/config/node.hpp"
+#include "config/checks_config.hpp"
+#include "config/node.hpp"
 #include "engine/error_groups.hpp"
 #include "sim/random/rng.hpp"
 

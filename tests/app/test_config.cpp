@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "app/config/node.hpp"
-#include "app/config/units.hpp"
-#include "app/config/vehicle_config.hpp"
+#include "config/node.hpp"
+#include "config/units.hpp"
+#include "config/vehicle_config.hpp"
 
 using namespace navmc::app;
 

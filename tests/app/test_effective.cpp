@@ -11,7 +11,7 @@
 #include <unistd.h>
 #include <string>
 
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 
 namespace fs = std::filesystem;
 using navmc::app::Scenario;

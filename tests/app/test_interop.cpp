@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "app/interop.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "engine/replay.hpp"
 #include "engine/trial.hpp"
 #include "nav/core/constants.hpp"

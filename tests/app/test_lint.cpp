@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/lint.hpp"
-#include "app/scenario.hpp"
+#include "config/lint.hpp"
+#include "config/scenario.hpp"
 
 using namespace navmc;
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "app/config/node.hpp"
-#include "app/config/sensors_config.hpp"
+#include "config/node.hpp"
+#include "config/sensors_config.hpp"
 #include "nav/core/constants.hpp"
 
 namespace navmc::app {

@@ -13,10 +13,10 @@
 
 #include "analysis/io/h5.hpp"
 #include "app/commands.hpp"
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "app/sweep.hpp"
-#include "app/sweep_definition.hpp"
-#include "app/sweep_table.hpp"
+#include "study/sweep_definition.hpp"
+#include "study/sweep_table.hpp"
 #include "app/run.hpp"
 #include "engine/tasks.hpp"
 #include "nav/core/constants.hpp"

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "app/config/node.hpp"
-#include "app/config/trajectory_config.hpp"
+#include "config/node.hpp"
+#include "config/trajectory_config.hpp"
 #include "nav/core/constants.hpp"
 #include "sim/trajectory/profile.hpp"
 #include "sim/trajectory/segments.hpp"

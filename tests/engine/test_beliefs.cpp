@@ -8,7 +8,7 @@
 #include <string>
 
 #include "analysis/metrics/chi_square.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "engine/beliefs.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/ins/error_state.hpp"

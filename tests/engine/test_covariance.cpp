@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "analysis/metrics/chi_square.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "engine/covariance.hpp"
 #include "engine/trial.hpp"
 #include "nav/core/constants.hpp"

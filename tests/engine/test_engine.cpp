@@ -13,7 +13,7 @@
 #include "analysis/io/h5.hpp"
 #include "app/commands.hpp"
 #include "app/run.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "nav/core/cpu.hpp"
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"

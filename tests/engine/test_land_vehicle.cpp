@@ -12,7 +12,7 @@
 
 #include "analysis/metrics/chi_square.hpp"
 #include "app/run.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "engine/trial.hpp"
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"

@@ -15,7 +15,7 @@
 #include "analysis/metrics/chi_square.hpp"
 #include "app/commands.hpp"
 #include "app/run.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "engine/gnss_sky.hpp"
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"

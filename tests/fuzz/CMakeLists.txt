@@ -8,13 +8,13 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 target_compile_options(navmc_options INTERFACE -fsanitize=fuzzer-no-link)
 
-# Only the loader: the scenario (app/, engine/ specs) on top of the config
-# parsers, sim/ and nav/'s models; no filter or trial instance (those are 20
-# units of fixed-size Eigen code, most of this build's time when they were in).
-add_executable(fuzz_scenario fuzz_scenario.cpp
-  ${PROJECT_SOURCE_DIR}/app/scenario.cpp ${PROJECT_SOURCE_DIR}/app/effective.cpp
-  ${PROJECT_SOURCE_DIR}/engine/scenario.cpp)
-target_link_libraries(fuzz_scenario PRIVATE navmc::config navmc_options)
+# Only the loader: config/'s sources (NAVMC_CONFIG_SOURCES) and the engine's
+# specs (engine/scenario.cpp) on top of sim/ and nav/'s models; no filter or
+# trial instance (those are 20 units of fixed-size Eigen code, most of this
+# build's time when they were in), so navmc_config itself is not linked.
+add_executable(fuzz_scenario fuzz_scenario.cpp ${NAVMC_CONFIG_SOURCES} ${PROJECT_SOURCE_DIR}/engine/scenario.cpp)
+target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fuzz_scenario PRIVATE navmc::sim yaml-cpp navmc_options)
 target_compile_definitions(fuzz_scenario PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NAVMC_DEFAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)

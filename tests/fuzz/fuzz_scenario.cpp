@@ -26,9 +26,9 @@
 #include <string>
 #include <string_view>
 
-#include "app/config/node.hpp"
-#include "app/config/units.hpp"
-#include "app/scenario.hpp"
+#include "config/node.hpp"
+#include "config/units.hpp"
+#include "config/scenario.hpp"
 #include "sim/trajectory/trajectory.hpp"
 
 namespace {

@@ -12,7 +12,7 @@
 
 #include "mpi/record_codec.hpp"
 #include "engine/trial.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "sim/trajectory/truth.hpp"
 
 using namespace navmc;

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "analysis/io/h5.hpp"
-#include "app/sweep_definition.hpp"
+#include "study/sweep_definition.hpp"
 
 namespace navmc::app {
 

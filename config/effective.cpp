@@ -7,9 +7,9 @@
 #include <sstream>
 #include <string>
 
-#include "app/config/filter_words.hpp"
-#include "app/display_units.hpp"
-#include "app/scenario.hpp"
+#include "config/filter_words.hpp"
+#include "config/display_units.hpp"
+#include "config/scenario.hpp"
 
 namespace navmc::app {
 

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "app/config/units.hpp"
+#include "config/units.hpp"
 
 namespace navmc::app {
 

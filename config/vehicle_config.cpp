@@ -1,10 +1,10 @@
-#include "app/config/vehicle_config.hpp"
+#include "config/vehicle_config.hpp"
 
 #include <string>
 
-#include "app/config/filter_words.hpp"
-#include "app/config/terms.hpp"
-#include "app/config/units.hpp"
+#include "config/filter_words.hpp"
+#include "config/terms.hpp"
+#include "config/units.hpp"
 #include "nav/core/constants.hpp"
 
 namespace navmc::app {

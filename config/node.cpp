@@ -1,4 +1,4 @@
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 
 #include <yaml-cpp/yaml.h>
 

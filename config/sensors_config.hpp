@@ -37,7 +37,7 @@
 //   outages: [{start: s, duration: s}, ...]
 #pragma once
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "sim/gnss/gnss_model.hpp"
 #include "sim/imu/imu_model.hpp"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 
 namespace navmc::app {
 

@@ -1,4 +1,4 @@
-#include "app/bench.hpp"
+#include "app/bench/bench.hpp"
 
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/config/filter_words.hpp"
+#include "config/filter_words.hpp"
 #include "app/run.hpp"
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 #include "nav/core/cpu.hpp"
 #include "engine/covariance.hpp"
 #include "navmc/version.hpp"

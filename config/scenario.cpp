@@ -1,4 +1,4 @@
-#include "app/scenario.hpp"
+#include "config/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <sstream>
 
-#include "app/config/checks_config.hpp"
-#include "app/config/filter_words.hpp"
-#include "app/config/sensors_config.hpp"
-#include "app/config/trajectory_config.hpp"
-#include "app/config/vehicle_config.hpp"
+#include "config/checks_config.hpp"
+#include "config/filter_words.hpp"
+#include "config/sensors_config.hpp"
+#include "config/trajectory_config.hpp"
+#include "config/vehicle_config.hpp"
 
 namespace navmc::app {
 namespace fs = std::filesystem;

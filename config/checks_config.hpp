@@ -31,7 +31,7 @@
 
 #include "analysis/metrics/checks.hpp"
 #include "analysis/metrics/ensemble.hpp"
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 
 namespace navmc::app {
 

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 
 namespace navmc::app {
 

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "sim/imu/imu_model.hpp"
 
 namespace navmc::app {

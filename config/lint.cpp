@@ -1,10 +1,10 @@
-#include "app/lint.hpp"
+#include "config/lint.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-#include "app/config/filter_words.hpp"
-#include "app/display_units.hpp"
+#include "config/filter_words.hpp"
+#include "config/display_units.hpp"
 
 namespace navmc::app {
 namespace {

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "engine/scenario.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 

@@ -47,7 +47,7 @@
 // and its odometer needs vehicle.odometer at the same rate.
 #pragma once
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "engine/scenario.hpp"
 #include "sim/vehicle/vehicle_model.hpp"
 

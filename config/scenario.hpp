@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "engine/scenario.hpp"
 
 namespace navmc::app {

@@ -1,4 +1,4 @@
-#include "app/config/units.hpp"
+#include "config/units.hpp"
 
 #include <cctype>
 #include <charconv>

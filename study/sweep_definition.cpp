@@ -1,4 +1,4 @@
-#include "app/sweep_definition.hpp"
+#include "study/sweep_definition.hpp"
 
 #include <algorithm>
 #include <cctype>

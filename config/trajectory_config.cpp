@@ -1,4 +1,4 @@
-#include "app/config/trajectory_config.hpp"
+#include "config/trajectory_config.hpp"
 
 #include <cmath>
 #include <cstdio>

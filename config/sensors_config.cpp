@@ -1,4 +1,4 @@
-#include "app/config/sensors_config.hpp"
+#include "config/sensors_config.hpp"
 
 #include <cmath>
 #include <exception>
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/config/terms.hpp"
-#include "app/config/units.hpp"
+#include "config/terms.hpp"
+#include "config/units.hpp"
 
 namespace navmc::app {
 

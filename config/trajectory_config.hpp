@@ -21,7 +21,7 @@
 #include <limits>
 #include <string>
 
-#include "app/config/node.hpp"
+#include "config/node.hpp"
 #include "sim/trajectory/trajectory.hpp"
 
 namespace navmc::app {

@@ -1,4 +1,4 @@
-#include "app/sweep_table.hpp"
+#include "study/sweep_table.hpp"
 
 #include <algorithm>
 #include <cinttypes>

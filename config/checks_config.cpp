@@ -1,5 +1,5 @@
 // The `checks:` block; see checks_config.hpp.
-#include "app/config/checks_config.hpp"
+#include "config/checks_config.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -7,8 +7,8 @@
 #include <string_view>
 #include <utility>
 
-#include "app/config/filter_words.hpp"
-#include "app/config/units.hpp"
+#include "config/filter_words.hpp"
+#include "config/units.hpp"
 #include "engine/error_groups.hpp"
 
 namespace navmc::app {
