@@ -7,9 +7,12 @@
 set(navmc_config_sources
   units.cpp
   node.cpp
+  rates.cpp
   sensors_config.cpp
   vehicle_config.cpp
   trajectory_config.cpp
+  initial_errors_config.cpp
+  filter_config.cpp
   checks_config.cpp
   scenario.cpp
   effective.cpp

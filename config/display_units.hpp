@@ -25,7 +25,7 @@ inline std::string q(double si, double factor, const char* unit) {
 
 inline std::string v3(const Eigen::Vector3d& v, double factor, const char* unit) {
   // Appended, not `"[" + q(...)`: GCC 12's -Wrestrict false positive on
-  // operator+(const char*, std::string&&) (see tests/app/test_engine.cpp).
+  // operator+(const char*, std::string&&) (see tests/engine/test_engine.cpp).
   std::string s = "[";
   s += q(v(0), factor, unit) + ", " + q(v(1), factor, unit) + ", " + q(v(2), factor, unit) + "]";
   return s;

@@ -1,7 +1,7 @@
 // The words of the filter's enumerated keys (filter.architecture, .states,
 // .discretization, .gravity_gradient, .bias_model, .consider, .integration,
 // .aiding.stationary.detection): one table per key, read by the loader
-// (scenario.cpp, vehicle_config.cpp, through choose()), printed by `navmc
+// (filter_config.cpp, vehicle_config.cpp, through choose()), printed by `navmc
 // check` (effective.cpp) and quoted by the lint and the checks, so a word is
 // spelled in one place.
 #pragma once

@@ -1,13 +1,13 @@
 #include "config/scenario.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "config/checks_config.hpp"
-#include "config/filter_words.hpp"
+#include "config/filter_config.hpp"
+#include "config/initial_errors_config.hpp"
+#include "config/rates.hpp"
 #include "config/sensors_config.hpp"
 #include "config/trajectory_config.hpp"
 #include "config/vehicle_config.hpp"
@@ -110,76 +110,104 @@ TreePtr expand_preset(const TreePtr& imu, const std::string& imu_path, const std
           "; presets: " + all);
 }
 
-InitialErrorSpec parse_initial_errors(const std::optional<Node>& n) {
-  InitialErrorSpec s;
-  if (!n) return s;
-  n->check_keys({"attitude", "velocity", "position"});
-  auto one = [&](const char* key, const Dim& d, Eigen::Vector3d& sigma, Eigen::Vector3d& value) {
-    const auto k = n->get(key);
-    if (!k) return;
-    if (k->is_map()) {
-      k->check_keys({"sigma", "value"});
-      if (auto sg = k->get("sigma")) sigma = sg->vector3(d);
-      if (auto v = k->get("value")) value = v->vector3(d, false);
+// An empty map at `origin`, for the blocks the loader adds.
+TreePtr empty_map(const Origin& origin) {
+  auto t = std::make_shared<Tree>();
+  t->kind = Tree::Kind::map;
+  t->origin = origin;
+  return t;
+}
+
+// The filter's models: filter.model.X defaults to X (matched), the truth's
+// block underneath and the model's own keys on top; an imu model with a
+// preset of its own is that preset under its keys.
+void give_filter_models(Tree& merged, const std::vector<std::string>& dirs) {
+  TreePtr filter = child(merged, "filter");
+  if (!filter) {
+    filter = empty_map(merged.origin);
+    put(merged, "filter", filter);
+  }
+  if (filter->kind != Tree::Kind::map) return;
+  TreePtr model = child(*filter, "model");
+  if (!model) {
+    model = empty_map(filter->origin);
+    put(*filter, "model", model);
+  }
+  if (model->kind != Tree::Kind::map) return;
+  for (const char* key : {"imu", "gnss", "initial_errors", "vehicle"}) {
+    TreePtr own = child(*model, key);
+    TreePtr base;
+    if (std::string(key) == "imu" && own && child(*own, "preset")) {
+      base = expand_preset(own, "filter.model.imu", dirs);
     } else {
-      sigma = k->vector3(d);
+      const TreePtr truth = child(merged, key);
+      base = truth ? truth->clone() : nullptr;
+      if (base && own) merge_into(*base, *own);
+      if (!base && own) base = own;
     }
-    if ((sigma.array() < 0).any()) k->fail("a 1-sigma must not be negative");
-  };
-  one("attitude", dims::angle, s.attitude_sigma, s.attitude_value);
-  one("velocity", dims::velocity, s.velocity_sigma, s.velocity_value);
-  one("position", dims::length, s.position_sigma, s.position_value);
-  return s;
+    if (base) put(*model, key, base);
+  }
 }
 
-std::int64_t ratio(double rate_hi, double rate_lo, const Node& n, const char* what) {
-  const double r = rate_hi / rate_lo;
-  const std::int64_t k = std::llround(r);
-  if (k < 1 || std::abs(r - static_cast<double>(k)) > 1e-9 * r)
-    n.fail(std::string("the IMU rate must be an integer multiple of the ") + what + " rate (ratio " +
-           std::to_string(r) + ")");
-  return k;
+// The tree the scenario is read from: presets expanded, the filter given its models.
+TreePtr resolve_tree(const TreePtr& merged_in, const std::vector<std::string>& dirs) {
+  TreePtr merged = merged_in->clone();
+  TreePtr imu = expand_preset(child(*merged, "imu"), "imu", dirs);
+  if (imu) put(*merged, "imu", imu);
+  give_filter_models(*merged, dirs);
+  return merged;
 }
 
-// A sensor or update rate of a scenario: at most the IMU rate, and dividing it
-// (so that its epochs fall on IMU samples).
-void check_rate(double imu_rate_hz, double rate_hz, const Node& n, const char* what) {
-  if (rate_hz > imu_rate_hz * (1.0 + 1e-9)) {
-    std::ostringstream os;
-    os << "the " << what << " rate " << rate_hz << " Hz is above the IMU rate " << imu_rate_hz << " Hz";
-    n.fail(os.str());
+// name, duration, trials, seed.
+void parse_run(const Node& root, Scenario& s) {
+  s.name = root.get("name") ? root["name"].string() : fs::path(s.source_file).stem().string();
+  if (s.name.empty() || s.name.find('/') != std::string::npos) root["name"].fail("name must be a non-empty word");
+  s.duration = root["duration"].quantity_in(dims::time, 0.0, 30 * 86400.0, true);
+  if (auto t = root.get("trials")) {
+    s.trials = t->integer();
+    if (s.trials < 1 || s.trials > kMaxTrials)
+      t->fail("trials must be between 1 and " + std::to_string(kMaxTrials));
+  } else {
+    s.trials = 100;
   }
-  ratio(imu_rate_hz, rate_hz, n, what);
+  if (auto sd = root.get("seed")) {
+    const std::int64_t v = sd->integer();
+    if (v < 0) sd->fail("seed must be a non-negative integer");
+    s.seed = static_cast<std::uint64_t>(v);
+  }
 }
 
-// filter.aiding against the rest of the scenario (the block itself: parse_aiding).
-void check_aiding(const Scenario& s, const Node& aiding) {
-  const engine::AidingSpec& a = s.filter.aiding;
-  for (const char* key : {"odometer", "nonholonomic", "zero_velocity", "zero_angular_rate"}) {
-    const auto k = aiding.get(key);
-    if (k && k->boolean() && !s.vehicle.present) k->fail("needs a vehicle: block");
+// The truth's sections: imu, gnss, trajectory, initial_errors, vehicle.
+void parse_truth(const Node& root, Scenario& s) {
+  const std::string dir = fs::path(s.source_file).parent_path().string();
+  s.imu = parse_imu(root["imu"]);
+  if (const std::optional<Node> gnss_node = root.get("gnss")) {
+    s.gnss = parse_gnss(*gnss_node, dir);
+  } else {
+    s.gnss.enabled = false;
   }
-  if (a.odometer && !s.vehicle.odometer.enabled)
-    aiding["odometer"].fail("needs vehicle.odometer (the vehicle has no odometer)");
-  if (a.vehicle_states() && s.filter.options.integration == nav::Integration::tightly_coupled)
-    aiding.fail("land-vehicle aiding with tight coupling is not offered (odometer and nonholonomic need "
-                "filter.integration: loosely_coupled)");
-  // The aiding rate paces NHC and, with scenario detection, ZUPT / ZARU; checked only then,
-  // so that the default 10 Hz does not bind a scenario that uses neither.
-  const bool stationary_scenario = a.stationary_updates() && a.detection == engine::StationaryDetection::scenario;
-  if (a.nonholonomic || stationary_scenario) {
-    const auto r = aiding.get("rate");
-    check_rate(s.imu.rate_hz, a.rate_hz, r ? *r : aiding, r ? "aiding" : "aiding (default 10 Hz)");
+  s.trajectory = parse_trajectory(root["trajectory"], dir, s.duration);
+  s.initial_errors = parse_initial_errors(root.get("initial_errors"));
+  if (const std::optional<Node> vehicle_node = root.get("vehicle")) {
+    s.vehicle = parse_vehicle(*vehicle_node);
+    if (s.vehicle.odometer.enabled)
+      check_rate(s.imu.rate_hz, s.vehicle.odometer.rate_hz, (*vehicle_node)["odometer"]["rate"], "odometer");
   }
-  if (a.stationary_updates() && a.detection == engine::StationaryDetection::imu &&
-      a.detector.window * s.imu.rate_hz < 2.0 - 1e-9) {
-    const auto st = aiding.get("stationary");
-    const auto w = st ? st->get("window") : std::nullopt;
-    std::ostringstream os;
-    os << "the detection window must hold at least 2 IMU samples (" << 2.0 / s.imu.rate_hz << " s at "
-       << s.imu.rate_hz << " Hz)";
-    (w ? *w : aiding).fail(os.str());
+}
+
+// output, then the rates and outages of the GNSS against the IMU and the run.
+void parse_output(const Node& root, Scenario& s) {
+  if (auto o = root.get("output")) {
+    o->check_keys({"rate", "per_trial"});
+    if (auto r = o->get("rate")) s.output.rate_hz = r->quantity_in(dims::frequency, 0.0, s.imu.rate_hz, true);
+    if (auto p = o->get("per_trial")) s.output.per_trial = p->boolean();
+    if (auto r = o->get("rate")) rate_ratio(s.imu.rate_hz, s.output.rate_hz, *r, "output");
+  } else {
+    rate_ratio(s.imu.rate_hz, s.output.rate_hz, root["imu"], "output");
   }
+  const std::optional<Node> gnss_node = root.get("gnss");
+  if (gnss_node && s.gnss.enabled) validate_gnss(s.gnss, *gnss_node, s.imu.rate_hz, s.duration);
+  if (gnss_node && s.gnss.enabled) rate_ratio(s.imu.rate_hz, s.gnss.rate_hz, (*gnss_node)["rate"], "GNSS");
 }
 
 }  // namespace
@@ -211,44 +239,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 }
 
 Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_file) {
-  TreePtr merged = merged_in->clone();
-  const auto dirs = preset_search_path(source_file);
-
-  // Expand presets, and give the filter its models: filter.model.X defaults to X (matched).
-  TreePtr imu = expand_preset(child(*merged, "imu"), "imu", dirs);
-  if (imu) put(*merged, "imu", imu);
-  TreePtr filter = child(*merged, "filter");
-  if (!filter) {
-    filter = std::make_shared<Tree>();
-    filter->kind = Tree::Kind::map;
-    filter->origin = merged->origin;
-    put(*merged, "filter", filter);
-  }
-  if (filter->kind == Tree::Kind::map) {
-    TreePtr model = child(*filter, "model");
-    if (!model) {
-      model = std::make_shared<Tree>();
-      model->kind = Tree::Kind::map;
-      model->origin = filter->origin;
-      put(*filter, "model", model);
-    }
-    if (model->kind == Tree::Kind::map) {
-      for (const char* key : {"imu", "gnss", "initial_errors", "vehicle"}) {
-        TreePtr own = child(*model, key);
-        TreePtr base;
-        if (std::string(key) == "imu" && own && child(*own, "preset")) {
-          base = expand_preset(own, "filter.model.imu", dirs);
-        } else {
-          const TreePtr truth = child(*merged, key);
-          base = truth ? truth->clone() : nullptr;
-          if (base && own) merge_into(*base, *own);
-          if (!base && own) base = own;
-        }
-        if (base) put(*model, key, base);
-      }
-    }
-  }
-
+  const TreePtr merged = resolve_tree(merged_in, preset_search_path(source_file));
   Scenario s;
   s.source_file = source_file;
   s.resolved_yaml = to_yaml(*merged);
@@ -256,125 +247,11 @@ Scenario scenario_from_tree(const TreePtr& merged_in, const std::string& source_
   const Node root(merged, "");
   root.check_keys({"name", "duration", "trials", "seed", "trajectory", "imu", "gnss", "initial_errors", "vehicle",
                    "filter", "output", "sweep", "checks", "description"});
-  s.name = root.get("name") ? root["name"].string() : fs::path(source_file).stem().string();
-  if (s.name.empty() || s.name.find('/') != std::string::npos) root["name"].fail("name must be a non-empty word");
-  s.duration = root["duration"].quantity_in(dims::time, 0.0, 30 * 86400.0, true);
-  if (auto t = root.get("trials")) {
-    s.trials = t->integer();
-    if (s.trials < 1 || s.trials > kMaxTrials)
-      t->fail("trials must be between 1 and " + std::to_string(kMaxTrials));
-  } else {
-    s.trials = 100;
-  }
-  if (auto sd = root.get("seed")) {
-    const std::int64_t v = sd->integer();
-    if (v < 0) sd->fail("seed must be a non-negative integer");
-    s.seed = static_cast<std::uint64_t>(v);
-  }
-
-  const Node imu_node = root["imu"];
-  s.imu = parse_imu(imu_node);
-  const std::optional<Node> gnss_node = root.get("gnss");
-  if (gnss_node) {
-    s.gnss = parse_gnss(*gnss_node, fs::path(source_file).parent_path().string());
-  } else {
-    s.gnss.enabled = false;
-  }
-  s.trajectory = parse_trajectory(root["trajectory"], fs::path(source_file).parent_path().string(), s.duration);
-  s.initial_errors = parse_initial_errors(root.get("initial_errors"));
-  const std::optional<Node> vehicle_node = root.get("vehicle");
-  if (vehicle_node) {
-    s.vehicle = parse_vehicle(*vehicle_node);
-    if (s.vehicle.odometer.enabled)
-      check_rate(s.imu.rate_hz, s.vehicle.odometer.rate_hz, (*vehicle_node)["odometer"]["rate"], "odometer");
-  }
-
-  // output
-  if (auto o = root.get("output")) {
-    o->check_keys({"rate", "per_trial"});
-    if (auto r = o->get("rate")) s.output.rate_hz = r->quantity_in(dims::frequency, 0.0, s.imu.rate_hz, true);
-    if (auto p = o->get("per_trial")) s.output.per_trial = p->boolean();
-    if (auto r = o->get("rate")) ratio(s.imu.rate_hz, s.output.rate_hz, *r, "output");
-  } else {
-    ratio(s.imu.rate_hz, s.output.rate_hz, imu_node, "output");
-  }
-  if (gnss_node && s.gnss.enabled) validate_gnss(s.gnss, *gnss_node, s.imu.rate_hz, s.duration);
-  if (gnss_node && s.gnss.enabled) ratio(s.imu.rate_hz, s.gnss.rate_hz, (*gnss_node)["rate"], "GNSS");
-
-  // filter
-  const Node f = root["filter"];
-  f.check_keys({"architecture", "states", "discretization", "gravity_gradient", "bias_model", "consider",
-                "covariance_interval", "use_velocity", "gate", "model", "integration", "aiding"});
-  FilterSpec& fs_ = s.filter;
-  nav::FilterOptions& fo = fs_.options;
-  if (auto a = f.get("architecture")) fo.architecture = words::choose(*a, words::kArchitecture);
-  if (auto st = f.get("states")) fo.states = words::choose(*st, words::kStates);
-  if (auto d = f.get("discretization")) fo.discretization = words::choose(*d, words::kDiscretization);
-  if (auto g = f.get("gravity_gradient")) fo.gravity_gradient = words::choose(*g, words::kGravityGradient);
-  if (auto b = f.get("bias_model")) fo.bias_model = words::choose(*b, words::kBiasModel);
-  if (auto c = f.get("consider")) {
-    // filter.consider: [scale_factors, cross_couplings, g_sensitivity] (a list, or one word)
-    fo.consider = nav::kNoTerms;
-    auto add = [&](const Node& item) {
-      const unsigned term = words::choose(item, words::kConsiderTerms);
-      if (term & nav::estimated_terms(fo.states))
-        item.fail(std::string(words::text_of(term, words::kConsiderTerms)) + " is estimated by filter.states: " +
-                  std::string(words::text_of(fo.states)) + "; a term is estimated or considered, not both");
-      fo.consider |= term;
-    };
-    if (c->is_sequence()) {
-      for (std::size_t i = 0; i < c->size(); ++i) add(c->at(i));
-    } else if (!c->is_null()) {
-      add(*c);
-    }
-  }
-  if (auto i = f.get("integration")) {
-    fo.integration = words::choose(*i, words::kIntegration);
-    if (fo.integration == nav::Integration::tightly_coupled) {
-      if (!s.gnss.enabled || !s.gnss.uses_satellites())
-        i->fail("tightly_coupled needs GNSS satellites: gnss.solution: least_squares (its constellation, "
-                "visibility and ranging errors)");
-      if (fo.consider != nav::kNoTerms)
-        i->fail("tightly_coupled takes no filter.consider list (its clock states come after the estimated ones)");
-    }
-  }
-  if (auto a = f.get("aiding")) {
-    fs_.aiding = parse_aiding(*a);
-    check_aiding(s, *a);
-  }
-  fo.vehicle_states = fs_.aiding.vehicle_states();
-  if (fo.discretization == nav::Discretization::van_loan && nav::state_layout(fo).size > 33)
-    f["discretization"].fail("van_loan is available up to 33 states (this filter has " +
-                             std::to_string(nav::state_layout(fo).size) + "); use trapezoidal");
-  if (auto c = f.get("covariance_interval")) {
-    const std::int64_t k = c->integer();
-    if (k < 1 || k > 1000) c->fail("covariance_interval must be between 1 and 1000 IMU steps");
-    fo.covariance_interval = static_cast<int>(k);
-  }
-  if (auto u = f.get("use_velocity")) fs_.use_velocity = u->boolean();
-  if (auto g = f.get("gate")) {
-    g->check_keys({"probability"});
-    fs_.gate_probability = (*g)["probability"].quantity_in(dims::none, 0.0, 1.0, true);
-    if (!(fs_.gate_probability < 1.0)) (*g)["probability"].fail("gate probability must be below 1");
-  }
-  const Node model = f["model"];
-  model.check_keys({"imu", "gnss", "initial_errors", "vehicle"});
-  fs_.model_imu = parse_imu(model["imu"]);
-  fs_.model_gnss = model.get("gnss") ? parse_gnss(model["gnss"], fs::path(s.source_file).parent_path().string()) : s.gnss;
-  fs_.model_initial = parse_initial_errors(model.get("initial_errors"));
-  if (!(std::abs(fs_.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
-    model["imu"].fail("the filter's IMU rate must equal the IMU's rate");
-  if (auto mv = model.get("vehicle")) {
-    // merged over vehicle: above; alone only when the scenario has no vehicle
-    if (!s.vehicle.present) mv->fail("the filter's vehicle model needs a vehicle: block (the truth's vehicle)");
-    fs_.model_vehicle = parse_vehicle(*mv);
-    const sim::OdometerSpec& mo = fs_.model_vehicle.odometer;
-    if (mo.enabled && !s.vehicle.odometer.enabled)
-      (*mv)["odometer"].fail("the filter's odometer model needs vehicle.odometer (the truth's odometer)");
-    if (mo.enabled && !(std::abs(mo.rate_hz - s.vehicle.odometer.rate_hz) <= 1e-9 * s.vehicle.odometer.rate_hz))
-      (*mv)["odometer"]["rate"].fail("the filter's odometer rate must equal vehicle.odometer.rate");
-  }
-  if (s.gnss.enabled && !gnss_node) root.fail("gnss is enabled but has no settings");
+  parse_run(root, s);
+  parse_truth(root, s);
+  parse_output(root, s);
+  s.filter = parse_filter(root["filter"], s);
+  if (s.gnss.enabled && !root.get("gnss")) root.fail("gnss is enabled but has no settings");
   if (auto c = root.get("checks")) {
     s.checks = parse_checks(*c);
     s.has_checks = true;

@@ -40,7 +40,7 @@
 //       window: 1 s                     > 0; with imu detection at least 2 IMU intervals
 //       accel_std: 0.05 m/s^2           > 0
 //       gyro_rate: 0.01 rad/s           > the Earth rate (a car at rest sees it); e.g. 0.5 deg/s
-// Rules checked by the loader (app/scenario.cpp), each at the key it names:
+// Rules checked by the loader (filter_config.cpp), each at the key it names:
 // an enabled aid needs a `vehicle:` block; odometer and nonholonomic add the
 // 3 vehicle states (FilterOptions::vehicle_states) and are not offered with
 // filter.integration: tightly_coupled; filter.model.vehicle needs `vehicle:`,
