@@ -1,5 +1,5 @@
 # analysis/: what a run means. metrics/ and allan/ use nav/core only (Eigen);
-# io/ is the only HDF5 code, in its .cpp files.
+# io/ is the only HDF5 code, in its .cpp files, and the text formats.
 add_library(navmc_analysis
   # metrics/: statistics with consistency bounds, the consistency checks
   metrics/chi_square.cpp
@@ -11,6 +11,8 @@ add_library(navmc_analysis
   # allan/: overlapping Allan deviation and theoretical curves
   allan/allan.cpp
   allan/allan_fit.cpp
+  # the IMU model fitted to a static log (navmc allan --fit)
+  allan/imu_fit.cpp
 )
 add_library(navmc::analysis ALIAS navmc_analysis)
 target_include_directories(navmc_analysis PUBLIC
@@ -28,13 +30,18 @@ install(TARGETS navmc_analysis EXPORT navmcTargets
 install(FILES metrics/checks.hpp metrics/chi_square.hpp metrics/consistency.hpp metrics/ensemble.hpp
   metrics/epoch_statistics.hpp metrics/format.hpp
   DESTINATION include/navmc/analysis/metrics)
-install(FILES allan/allan.hpp allan/allan_fit.hpp DESTINATION include/navmc/analysis/allan)
+install(FILES allan/allan.hpp allan/allan_fit.hpp allan/imu_fit.hpp DESTINATION include/navmc/analysis/allan)
 
-# analysis/io: result files (RAII wrapper over the HDF5 C API, atomic files, the run layout).
+# analysis/io: result files (RAII wrapper over the HDF5 C API, atomic files, the run layout,
+# the fitted IMU model's datasets) and beside them the text formats peers read:
+# KF-GINS and CSV (nav_text), static IMU logs (imu_log).
 add_library(navmc_analysis_io
   io/h5.cpp
   io/run_file.cpp
+  io/allan_file.cpp
   io/temp_file.cpp
+  io/nav_text.cpp
+  io/imu_log.cpp
 )
 add_library(navmc::analysis_io ALIAS navmc_analysis_io)
 target_include_directories(navmc_analysis_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -14,7 +14,7 @@ add_library(navmc_cli
 )
 add_library(navmc::cli ALIAS navmc_cli)
 target_include_directories(navmc_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
-target_link_libraries(navmc_cli PUBLIC navmc::study navmc::config navmc::engine navmc::analysis_io PRIVATE yaml-cpp navmc_options)
+target_link_libraries(navmc_cli PUBLIC navmc::study navmc::config navmc::engine navmc::analysis_io PRIVATE navmc_options)
 target_compile_definitions(navmc_cli PRIVATE NAVMC_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
 
 # The bench harness: its own target, linked by the executable.

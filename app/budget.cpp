@@ -207,7 +207,7 @@ int cmd_budget(const BudgetCommand& c) {
     }
     write_budget_file(file->root(), s, r);
     file->commit();
-    write_text_atomically(csv, budget_csv(r));  // the final budget table beside it
+    analysis::io::write_text_atomically(csv, budget_csv(r));  // the final budget table beside it
     if (!c.quiet) print_budget_summary(s, r, seconds, out, csv);
     return kExitOk;
   } catch (const std::exception& e) {

@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -15,7 +14,6 @@
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/run_file.hpp"
-#include "analysis/io/temp_file.hpp"
 #include "analysis/metrics/checks.hpp"
 #include "app/check_report.hpp"
 #include "config/checks_config.hpp"
@@ -98,21 +96,6 @@ fs::path prepare_output(const std::string& requested, const std::string& fallbac
   if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
   if (ec) throw ConfigError(out.string() + ": cannot create output directory: " + ec.message());
   return out;
-}
-
-void write_text_atomically(const fs::path& target, const std::string& text) {
-  const fs::path tmp = analysis::io::temp_path_for(target);
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o << text;
-    o.close();
-    if (!o) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(target.string() + ": cannot write");
-    }
-  }
-  fs::rename(tmp, target);
 }
 
 bool generate_truth_or_report(const engine::Scenario& s, const std::string& scenario_file, sim::Truth& truth) {

@@ -55,10 +55,6 @@ struct BudgetCommand {
 /// directory, or its directory cannot be created.
 std::filesystem::path prepare_output(const std::string& requested, const std::string& fallback, bool force);
 
-/// Writes text to `<target>.tmp.<pid>` and renames it over target (never a
-/// half-written file). Throws std::runtime_error when it cannot.
-void write_text_atomically(const std::filesystem::path& target, const std::string& text);
-
 /// The trajectory's truth at the IMU rate over the scenario's duration, or
 /// false after one error line naming the scenario file (bad input, exit 2).
 bool generate_truth_or_report(const engine::Scenario& s, const std::string& scenario_file, sim::Truth& truth);

@@ -598,7 +598,7 @@ int cmd_sweep(const SweepCommand& c) {
     }
     std::error_code ec;
     fs::remove(P.partial, ec);
-    write_text_atomically(P.csv, table_csv(table));
+    analysis::io::write_text_atomically(P.csv, table_csv(table));
     std::cout << "\nnavmc sweep: " << P.name << " (" << n << (n == 1 ? " point" : " points") << ")\n"
               << format_table(table);
     if (!table.targets.empty()) std::cout << "\n" << format_targets(table);

@@ -66,7 +66,7 @@ navmc_test(test_sensors_config SOURCES app/test_sensors_config.cpp LIBS navmc::c
 navmc_test(test_trajectory_config SOURCES app/test_trajectory_config.cpp LIBS navmc::config)
 navmc_test(test_sweep SOURCES app/test_sweep.cpp LIBS navmc::cli)
 # Interop: export then replay, the KF-GINS formats, bad input (issue 21).
-navmc_test(test_interop SOURCES app/test_interop.cpp LIBS navmc::cli)
+navmc_test(test_interop SOURCES app/test_interop.cpp LIBS navmc::config)
 navmc_test(test_effective SOURCES app/test_effective.cpp LIBS navmc::config)
 navmc_test(test_lint SOURCES app/test_lint.cpp LIBS navmc::config)
 # Consistency gate: parsing and evaluation, then the real binary.

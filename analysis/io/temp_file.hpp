@@ -17,4 +17,8 @@ namespace navmc::analysis::io {
 /// `<target>.tmp.<pid>`: where this process writes a file that it then renames to `target`.
 [[nodiscard]] std::filesystem::path temp_path_for(const std::filesystem::path& target);
 
+/// Writes text to temp_path_for(target) and renames it over target (never a
+/// half-written file). Throws std::runtime_error when it cannot.
+void write_text_atomically(const std::filesystem::path& target, const std::string& text);
+
 }  // namespace navmc::analysis::io

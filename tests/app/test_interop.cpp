@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "config/node.hpp"
-#include "app/interop.hpp"
+#include "config/recorded_data.hpp"
 #include "config/scenario.hpp"
 #include "engine/replay.hpp"
 #include "engine/trial.hpp"

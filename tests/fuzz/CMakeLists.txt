@@ -14,7 +14,7 @@ target_compile_options(navmc_options INTERFACE -fsanitize=fuzzer-no-link)
 # build's time when they were in), so navmc_config itself is not linked.
 add_executable(fuzz_scenario fuzz_scenario.cpp ${NAVMC_CONFIG_SOURCES} ${PROJECT_SOURCE_DIR}/engine/scenario.cpp)
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fuzz_scenario PRIVATE navmc::sim yaml-cpp navmc_options)
+target_link_libraries(fuzz_scenario PRIVATE navmc::sim navmc::analysis_io yaml-cpp navmc_options)
 target_compile_definitions(fuzz_scenario PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NAVMC_DEFAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
