@@ -40,6 +40,7 @@ add_library(navmc_analysis_io
   io/run_file.cpp
   io/allan_file.cpp
   io/temp_file.cpp
+  io/rewrite.cpp
   io/nav_text.cpp
   io/imu_log.cpp
 )

@@ -5,11 +5,11 @@
 
 #include <string>
 
-#include "analysis/io/run_file.hpp"
 #include "config/scenario.hpp"
 #include "engine/ensemble.hpp"
 #include "engine/tasks.hpp"
 #include "sim/trajectory/truth.hpp"
+#include "study/run_metadata.hpp"
 
 namespace navmc::app {
 
@@ -31,11 +31,5 @@ void set_task_scheduler(const engine::TaskScheduler* scheduler);
 
 /// Runs the trials of the scenario on the shared truth.
 RunResult run_monte_carlo(const Scenario& s, const sim::Truth& truth, const RunOptions& opt);
-
-/// What a result file says of a run besides its statistics: version,
-/// resolved scenario, seed, completeness, outages and, when the receiver uses
-/// satellites, the sky of the truth (/gnss). One definition for `navmc run`
-/// and each sweep point.
-analysis::h5::RunMetadata run_metadata(const Scenario& s, const sim::Truth& truth, const RunResult& r);
 
 }  // namespace navmc::app

@@ -10,6 +10,7 @@ add_library(navmc_engine
   ensemble.cpp
   covariance.cpp
   replay.cpp
+  truth_cache.cpp
 )
 # The trial of each state size, one unit each (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_engine trial "engine/trial_impl.hpp"
