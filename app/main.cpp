@@ -9,8 +9,8 @@
 #include "app/commands.hpp"
 #include "app/interop.hpp"
 #include "app/run.hpp"
-#include "config/scenario.hpp"
 #include "app/sweep.hpp"
+#include "config/scenario.hpp"
 #include "navmc/version.hpp"
 #ifdef NAVMC_MPI  // MPI hook (issue 11), -DNAVMC_MPI=ON only
 #include "mpi/distributed.hpp"
@@ -20,51 +20,61 @@ using namespace navmc::app;
 
 namespace {
 
-int navmc_main(int argc, char** argv) {
-  CLI::App app{"navmc: Monte-Carlo sensor-error and INS/GNSS integration simulator"};
-  app.set_version_flag("--version", std::string("navmc ") + navmc::version);
-  app.require_subcommand(1);
-  app.footer(
-      "Examples:\n"
-      "  navmc run scenarios/default.yaml\n"
-      "  navmc run scenarios/default.yaml --trials 500 --threads 2 -o out.h5 --force\n"
-      "  navmc run scenarios/default.yaml --set imu.preset=navigation --set 'gnss.outages=[{start: 300 s, duration: 120 s}]'\n"
-      "  navmc check scenarios/default.yaml\n"
-      "  navmc allan scenarios/default.yaml --duration 3h\n"
-      "  navmc plot results/default.h5 -o results/default");
-
+// Every subcommand's options, filled by CLI11, and the subcommands themselves.
+struct Commands {
   RunCommand run;
-  auto* run_cmd = app.add_subcommand("run", "Run a scenario's Monte-Carlo trials and write statistics to HDF5");
+  std::int64_t run_trials = -1, run_seed = -1;
+  std::string rank_timeout;
+  std::string check_scenario;
+  std::vector<std::string> check_set;
+  AllanCommand allan;
+  AllanFitCommand fit;
+  SweepCommand sweep;
+  std::int64_t sweep_trials = -1, sweep_seed = -1;
+  BudgetCommand budget;
+  ExportCommand exp;
+  ReplayCommand rep;
+  std::string plot_file, plot_dir;
+  BenchCommand bench;
+  CLI::App *run_cmd = nullptr, *check_cmd = nullptr, *allan_cmd = nullptr, *sweep_cmd = nullptr,
+           *budget_cmd = nullptr, *export_cmd = nullptr, *replay_cmd = nullptr, *plot_cmd = nullptr,
+           *bench_cmd = nullptr;
+};
+
+void add_run(CLI::App& app, Commands& k) {
+  RunCommand& run = k.run;
+  auto* run_cmd = k.run_cmd = app.add_subcommand("run", "Run a scenario's Monte-Carlo trials and write statistics to HDF5");
   run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->required();
   run_cmd->add_option("-o,--output", run.output, "Output HDF5 file (default results/<name>.h5)");
-  std::int64_t trials = -1;
-  std::int64_t seed = -1;
-  run_cmd->add_option("--trials", trials, "Number of trials (overrides `trials`)");
+  run_cmd->add_option("--trials", k.run_trials, "Number of trials (overrides `trials`)");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--seed", seed, "Random seed (overrides `seed`)");
+  run_cmd->add_option("--seed", k.run_seed, "Random seed (overrides `seed`)");
   run_cmd->add_option("--set", run.set, "Override a scenario key: key.path=value (YAML flow syntax)")->allow_extra_args(false);
   run_cmd->add_flag("--force", run.force, "Overwrite an existing output file");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
   run_cmd->add_flag("--check", run.check, "Evaluate the scenario's checks (or the default); exit 1 if any fails");
-  std::string rank_timeout;
-  run_cmd->add_option("--rank-timeout", rank_timeout,
+  run_cmd->add_option("--rank-timeout", k.rank_timeout,
                       "Under mpirun: a rank silent this long is declared lost, e.g. '60 s' (default 60 s)");
   run_cmd->footer(
       "Examples:\n  navmc run scenarios/default.yaml\n"
       "  navmc run scenarios/default.yaml --trials 1000 --seed 7 -o big.h5 --force\n"
       "  navmc run scenarios/default.yaml --set imu.accel.bias.value='[100 ug, 0, 0]'");
+}
 
-  std::string check_scenario;
-  std::vector<std::string> check_set;
-  auto* check_cmd = app.add_subcommand("check", "Validate a scenario and print it resolved (presets and defaults filled in)");
-  check_cmd->add_option("scenario", check_scenario, "Scenario YAML file")->required();
-  check_cmd->add_option("--set", check_set, "Override a scenario key: key.path=value")->allow_extra_args(false);
+void add_check(CLI::App& app, Commands& k) {
+  auto* check_cmd = k.check_cmd =
+      app.add_subcommand("check", "Validate a scenario and print it resolved (presets and defaults filled in)");
+  check_cmd->add_option("scenario", k.check_scenario, "Scenario YAML file")->required();
+  check_cmd->add_option("--set", k.check_set, "Override a scenario key: key.path=value")->allow_extra_args(false);
   check_cmd->footer("Example:\n  navmc check scenarios/default.yaml --set imu.preset=consumer");
+}
 
-  AllanCommand allan;
-  auto* allan_cmd = app.add_subcommand("allan", "Simulate the scenario's IMU at rest and write its Allan deviation");
+void add_allan(CLI::App& app, Commands& k) {
+  AllanCommand& allan = k.allan;
+  AllanFitCommand& fit = k.fit;
+  auto* allan_cmd = k.allan_cmd =
+      app.add_subcommand("allan", "Simulate the scenario's IMU at rest and write its Allan deviation");
   allan_cmd->add_option("scenario", allan.scenario, "Scenario YAML file (not with --fit)");
-  AllanFitCommand fit;
   allan_cmd->add_option("--fit", fit.log, "Fit an IMU model to a static log (CSV or whitespace text) instead: writes an imu: YAML block, its HDF5 and plot");
   allan_cmd->add_option("--columns", fit.columns, "--fit: seven header names or field numbers: time, gyro x y z, accel x y z");
   allan_cmd->add_option("--gyro-unit", fit.gyro_unit, "--fit: unit of the gyro columns (default rad/s; rad with --increments)");
@@ -78,10 +88,11 @@ int navmc_main(int argc, char** argv) {
   allan_cmd->add_flag("--quiet", allan.quiet, "No summary on the terminal");
   allan_cmd->footer("Examples:\n  navmc allan scenarios/default.yaml --duration 3h -o allan.h5\n"
                     "  navmc allan --fit static.csv --gyro-unit deg/s --accel-unit g -o my-imu.yaml");
+}
 
-  SweepCommand sweep;
-  std::int64_t sweep_trials = -1, sweep_seed = -1;
-  auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (trade study): one full run per point");
+void add_sweep(CLI::App& app, Commands& k) {
+  SweepCommand& sweep = k.sweep;
+  auto* sweep_cmd = k.sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (trade study): one full run per point");
   sweep_cmd->add_option("scenario", sweep.scenario, "Scenario YAML file")->required();
   sweep_cmd->add_option("-o,--output", sweep.output, "Output HDF5 file (default results/<name>-sweep.h5)");
   // One value per occurrence (repeat the option), so that the scenario may follow it.
@@ -94,11 +105,11 @@ int navmc_main(int argc, char** argv) {
                         "monte_carlo (trials) or covariance (one covariance analysis per point; default: the sweep block's, else monte_carlo)");
   sweep_cmd->add_option("--target", sweep.target, "metric=value: mark the cheapest point meeting it")
       ->allow_extra_args(false);
-  sweep_cmd->add_option("--trials", sweep_trials, "Trials per point (overrides `trials`)");
-  sweep_cmd->add_option("--seed", sweep_seed, "Random seed (overrides `seed`)");
+  sweep_cmd->add_option("--trials", k.sweep_trials, "Trials per point (overrides `trials`)");
+  sweep_cmd->add_option("--seed", k.sweep_seed, "Random seed (overrides `seed`)");
   sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
   sweep_cmd->add_flag("--resume", sweep.resume, "Complete an interrupted sweep, reusing its finished points");
-  sweep_cmd->add_option("--rank-timeout", rank_timeout,
+  sweep_cmd->add_option("--rank-timeout", k.rank_timeout,
                         "Under mpirun: a rank silent this long is declared lost, e.g. '60 s' (default 60 s)");
   sweep_cmd->add_flag("--force", sweep.force, "Overwrite an existing output file");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress on the terminal");
@@ -106,9 +117,11 @@ int navmc_main(int argc, char** argv) {
       "Examples:\n  navmc sweep scenarios/trade-imu-grade.yaml\n"
       "  navmc sweep scenarios/default.yaml --vary imu.preset=consumer,industrial,tactical,navigation\n"
       "  navmc sweep scenarios/trade-gyro-bias.yaml --target max_outage_horizontal_error=10m");
+}
 
-  BudgetCommand budget;
-  auto* budget_cmd = app.add_subcommand(
+void add_budget(CLI::App& app, Commands& k) {
+  BudgetCommand& budget = k.budget;
+  auto* budget_cmd = k.budget_cmd = app.add_subcommand(
       "budget", "Covariance analysis: the filter's true accuracy and each error source's share, in one deterministic run");
   budget_cmd->add_option("scenario", budget.scenario, "Scenario YAML file")->required();
   budget_cmd->add_option("-o,--output", budget.output, "Output HDF5 file (default results/<name>-budget.h5; the CSV table beside it)");
@@ -117,9 +130,12 @@ int navmc_main(int argc, char** argv) {
   budget_cmd->add_flag("--quiet", budget.quiet, "No summary on the terminal");
   budget_cmd->footer("Examples:\n  navmc budget scenarios/default.yaml\n"
                      "  navmc budget scenarios/default-15-random-walk.yaml -o results/rw-budget.h5");
+}
 
-  ExportCommand exp;
-  auto* export_cmd = app.add_subcommand("export", "Write one trial's IMU increments, GNSS fixes and truth in KF-GINS or CSV text files");
+void add_export_replay(CLI::App& app, Commands& k) {
+  ExportCommand& exp = k.exp;
+  auto* export_cmd = k.export_cmd =
+      app.add_subcommand("export", "Write one trial's IMU increments, GNSS fixes and truth in KF-GINS or CSV text files");
   export_cmd->add_option("scenario", exp.scenario, "Scenario YAML file")->required();
   export_cmd->add_option("--trial", exp.trial, "Trial index (default 0)");
   export_cmd->add_option("--format", exp.format, "kf-gins (default) or csv");
@@ -129,8 +145,9 @@ int navmc_main(int argc, char** argv) {
   export_cmd->add_flag("--quiet", exp.quiet, "No summary on the terminal");
   export_cmd->footer("Example:\n  navmc export scenarios/default.yaml --trial 3 --format kf-gins -o out/trial3");
 
-  ReplayCommand rep;
-  auto* replay_cmd = app.add_subcommand("replay", "Run navmc's filter on recorded IMU and GNSS files (KF-GINS or CSV)");
+  ReplayCommand& rep = k.rep;
+  auto* replay_cmd = k.replay_cmd =
+      app.add_subcommand("replay", "Run navmc's filter on recorded IMU and GNSS files (KF-GINS or CSV)");
   replay_cmd->add_option("--imu", rep.imu, "IMU file: time (end of interval), dtheta xyz [rad], dvel xyz [m/s]")->required();
   replay_cmd->add_option("--gnss", rep.gnss, "GNSS file: time, lat, lon [deg], h [m], (v NED,) sigma NED")->required();
   replay_cmd->add_option("--truth", rep.truth, "Truth file: errors, NEES and NIS against it");
@@ -142,15 +159,19 @@ int navmc_main(int argc, char** argv) {
   replay_cmd->add_flag("--quiet", rep.quiet, "No summary on the terminal");
   replay_cmd->footer("Example:\n  navmc replay --imu out/trial3/imu.txt --gnss out/trial3/gnss.txt --truth out/trial3/truth.nav \\\n"
                      "      --initial out/trial3/kf-gins.yaml -c scenarios/default.yaml -o replay.h5");
+}
 
-  std::string plot_file, plot_dir;
-  auto* plot_cmd = app.add_subcommand("plot", "Write PNG figures of a result, sweep or Allan file");
-  plot_cmd->add_option("result", plot_file, "HDF5 file written by navmc")->required();
-  plot_cmd->add_option("-o,--output", plot_dir, "Output directory (default: beside the file)");
+void add_plot(CLI::App& app, Commands& k) {
+  auto* plot_cmd = k.plot_cmd = app.add_subcommand("plot", "Write PNG figures of a result, sweep or Allan file");
+  plot_cmd->add_option("result", k.plot_file, "HDF5 file written by navmc")->required();
+  plot_cmd->add_option("-o,--output", k.plot_dir, "Output directory (default: beside the file)");
   plot_cmd->footer("Example:\n  navmc plot results/default.h5 -o figures/");
+}
 
-  BenchCommand bench;
-  auto* bench_cmd = app.add_subcommand("bench", "Measure ns per trial-epoch per core, thread scaling and peak memory");
+void add_bench(CLI::App& app, Commands& k) {
+  BenchCommand& bench = k.bench;
+  auto* bench_cmd = k.bench_cmd =
+      app.add_subcommand("bench", "Measure ns per trial-epoch per core, thread scaling and peak memory");
   bench_cmd->add_option("scenario", bench.scenario, "Scenario YAML file (default: the installed default.yaml)");
   bench_cmd->add_option("-o,--output", bench.output, "CSV file (default results/bench.csv)");
   bench_cmd->add_option("--states", bench.states, "filter.states values, each optionally +gauss_markov and/or +consider (default: biases scale_factors cross_couplings biases+gauss_markov biases+consider biases+gauss_markov+consider)");
@@ -172,66 +193,101 @@ int navmc_main(int argc, char** argv) {
       "  navmc bench scenarios/aircraft.yaml -o results/bench-aircraft.csv\n"
       "  navmc bench --accuracy --interval 10 20 -o results/bench-accuracy.csv\n"
       "  navmc bench --covariance --trials 50 -o results/bench-covariance.csv");
+}
 
+// --rank-timeout (run, sweep): false after an error line (bad input).
+bool apply_rank_timeout(const std::string& rank_timeout) {
+  if (rank_timeout.empty()) return true;
+  double seconds = 0.0;
+  try {
+    seconds = parse_quantity_as(rank_timeout, dims::time);
+  } catch (const std::exception& e) {
+    error_line("--rank-timeout: " + std::string(e.what()) + " (give a time with its unit, e.g. '60 s')");
+    return false;
+  }
+  if (!(seconds >= 1.0) || seconds > 7 * 86400.0) {
+    error_line("--rank-timeout: must be between 1 s and 7 days");
+    return false;
+  }
+#ifdef NAVMC_MPI
+  navmc::mpi::set_rank_timeout(seconds);
+#endif
+  return true;
+}
+
+// `navmc allan`: a scenario's simulated IMU, or --fit LOG.
+int dispatch_allan(Commands& k) {
+  if (!k.fit.log.empty()) {
+    if (!k.allan.scenario.empty()) {
+      error_line("navmc allan: give a scenario or --fit LOG, not both");
+      return kExitBadInput;
+    }
+    k.fit.output = k.allan.output;
+    k.fit.force = k.allan.force;
+    k.fit.quiet = k.allan.quiet;
+    return cmd_allan_fit(k.fit);
+  }
+  if (k.allan.scenario.empty()) {
+    error_line("navmc allan: a scenario file (or --fit LOG) is required");
+    return kExitBadInput;
+  }
+  return cmd_allan(k.allan);
+}
+
+// The subcommand that was given.
+int dispatch(Commands& k) {
+  if (k.run_trials >= 0) k.run.trials = k.run_trials;
+  if (k.run_seed >= 0) k.run.seed = static_cast<std::uint64_t>(k.run_seed);
+  if (*k.run_cmd) return cmd_run(k.run);
+  if (*k.check_cmd) return cmd_check(k.check_scenario, k.check_set);
+  if (*k.allan_cmd) return dispatch_allan(k);
+  if (*k.plot_cmd) return cmd_plot(k.plot_file, k.plot_dir);
+  if (*k.budget_cmd) return cmd_budget(k.budget);
+  if (*k.export_cmd) return cmd_export(k.exp);
+  if (*k.replay_cmd) return cmd_replay(k.rep);
+  if (*k.bench_cmd) return cmd_bench(k.bench);
+  if (*k.sweep_cmd) {
+    if (k.sweep_trials >= 0) k.sweep.trials = k.sweep_trials;
+    if (k.sweep_seed >= 0) k.sweep.seed = static_cast<std::uint64_t>(k.sweep_seed);
+    return cmd_sweep(k.sweep);
+  }
+  return kExitBadInput;
+}
+
+int navmc_main(int argc, char** argv) {
+  CLI::App app{"navmc: Monte-Carlo sensor-error and INS/GNSS integration simulator"};
+  app.set_version_flag("--version", std::string("navmc ") + navmc::version);
+  app.require_subcommand(1);
+  app.footer(
+      "Examples:\n"
+      "  navmc run scenarios/default.yaml\n"
+      "  navmc run scenarios/default.yaml --trials 500 --threads 2 -o out.h5 --force\n"
+      "  navmc run scenarios/default.yaml --set imu.preset=navigation --set 'gnss.outages=[{start: 300 s, duration: 120 s}]'\n"
+      "  navmc check scenarios/default.yaml\n"
+      "  navmc allan scenarios/default.yaml --duration 3h\n"
+      "  navmc plot results/default.h5 -o results/default");
+  Commands k;
+  add_run(app, k);
+  add_check(app, k);
+  add_allan(app, k);
+  add_sweep(app, k);
+  add_budget(app, k);
+  add_export_replay(app, k);
+  add_plot(app, k);
+  add_bench(app, k);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
-  if (!rank_timeout.empty()) {
-    double seconds = 0.0;
-    try {
-      seconds = parse_quantity_as(rank_timeout, dims::time);
-    } catch (const std::exception& e) {
-      error_line("--rank-timeout: " + std::string(e.what()) + " (give a time with its unit, e.g. '60 s')");
-      return kExitBadInput;
-    }
-    if (!(seconds >= 1.0) || seconds > 7 * 86400.0) {
-      error_line("--rank-timeout: must be between 1 s and 7 days");
-      return kExitBadInput;
-    }
-#ifdef NAVMC_MPI
-    navmc::mpi::set_rank_timeout(seconds);
-#endif
-  }
+  if (!apply_rank_timeout(k.rank_timeout)) return kExitBadInput;
   install_signal_handlers();
 #ifdef NAVMC_MPI  // under mpirun with several ranks, rank 0's runs spread their trials (or sweep points) over the ranks
   set_scheduler(navmc::mpi::scheduler());
   set_task_scheduler(navmc::mpi::task_scheduler());
 #endif
-  if (trials >= 0) run.trials = trials;
-  if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
-  if (*run_cmd) return cmd_run(run);
-  if (*check_cmd) return cmd_check(check_scenario, check_set);
-  if (*allan_cmd) {
-    if (!fit.log.empty()) {
-      if (!allan.scenario.empty()) {
-        error_line("navmc allan: give a scenario or --fit LOG, not both");
-        return kExitBadInput;
-      }
-      fit.output = allan.output;
-      fit.force = allan.force;
-      fit.quiet = allan.quiet;
-      return cmd_allan_fit(fit);
-    }
-    if (allan.scenario.empty()) {
-      error_line("navmc allan: a scenario file (or --fit LOG) is required");
-      return kExitBadInput;
-    }
-    return cmd_allan(allan);
-  }
-  if (*plot_cmd) return cmd_plot(plot_file, plot_dir);
-  if (*budget_cmd) return cmd_budget(budget);
-  if (*export_cmd) return cmd_export(exp);
-  if (*replay_cmd) return cmd_replay(rep);
-  if (*bench_cmd) return cmd_bench(bench);
-  if (*sweep_cmd) {
-    if (sweep_trials >= 0) sweep.trials = sweep_trials;
-    if (sweep_seed >= 0) sweep.seed = static_cast<std::uint64_t>(sweep_seed);
-    return cmd_sweep(sweep);
-  }
-  return kExitBadInput;
+  return dispatch(k);
 }
 
 }  // namespace

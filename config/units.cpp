@@ -7,9 +7,12 @@
 #include <sstream>
 #include <string>
 
+#include "analysis/strings.hpp"
 #include "nav/core/constants.hpp"
 
 namespace navmc::app {
+using analysis::trim;
+
 namespace {
 
 namespace u = nav::units;
@@ -189,13 +192,6 @@ class UnitParser {
   int depth_ = 0;
 };
 
-std::string trim(std::string_view s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return std::string(s.substr(a, b - a));
-}
-
 }  // namespace
 
 std::string si_unit(const Dim& d) {
@@ -230,7 +226,7 @@ std::string si_unit(const Dim& d) {
 }
 
 Quantity parse_quantity(std::string_view text_in) {
-  const std::string text = trim(text_in);
+  const std::string text(trim(text_in));
   if (text.empty()) throw UnitError("empty value");
   // number: strtod accepts inf/nan; refuse them explicitly below.
   char* end = nullptr;
@@ -238,7 +234,7 @@ Quantity parse_quantity(std::string_view text_in) {
   const std::size_t used = static_cast<std::size_t>(end - text.c_str());
   if (used == 0) throw UnitError("'" + text + "' is not a number with a unit");
   if (!std::isfinite(number)) throw UnitError("'" + text + "' is not finite");
-  const std::string unit = trim(std::string_view(text).substr(used));
+  const std::string unit(trim(std::string_view(text).substr(used)));
   Quantity q;
   if (unit.empty()) {
     q.value = number;
@@ -257,7 +253,7 @@ double parse_quantity_as(std::string_view text, const Dim& expected) {
   const Quantity q = parse_quantity(text);
   if (!q.had_unit) return q.value;
   if (!(q.dim == expected)) {
-    throw UnitError("'" + trim(text) + "' has unit of " + si_unit(q.dim) + ", expected " + si_unit(expected));
+    throw UnitError("'" + std::string(trim(text)) + "' has unit of " + si_unit(q.dim) + ", expected " + si_unit(expected));
   }
   return q.value;
 }

@@ -8,21 +8,13 @@
 #include <regex>
 #include <set>
 
+#include "analysis/strings.hpp"
+
 namespace navmc::app {
+using analysis::fmt;
+using analysis::trim;
+
 namespace {
-
-std::string trim(std::string_view s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return std::string(s.substr(a, b - a));
-}
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // One-line flow rendering of a tree, for labels ("[1 ug, 2 ug, 0]", "{start: 300 s, duration: 60 s}").
 std::string flow(const Tree& t) {
@@ -207,14 +199,14 @@ std::vector<std::string> target_metric_names() {
 }
 
 std::optional<std::pair<double, std::string>> split_number_unit(std::string_view text_in) {
-  const std::string text = trim(text_in);
+  const std::string text(trim(text_in));
   if (text.empty()) return std::nullopt;
   const char c0 = text.front();
   if (!(std::isdigit(static_cast<unsigned char>(c0)) || c0 == '-' || c0 == '+' || c0 == '.')) return std::nullopt;
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (end == text.c_str() || !std::isfinite(v)) return std::nullopt;
-  return std::make_pair(v, trim(std::string_view(text).substr(static_cast<std::size_t>(end - text.c_str()))));
+  return std::make_pair(v, std::string(trim(std::string_view(text).substr(static_cast<std::size_t>(end - text.c_str())))));
 }
 
 std::optional<SweepKey> parse_range(const std::string& text, const std::string& where) {
@@ -259,7 +251,7 @@ std::optional<SweepKey> parse_range(const std::string& text, const std::string& 
     } else {
       const double f = static_cast<double>(i) / static_cast<double>(n - 1);
       const double x = log ? a * std::pow(b / a, f) : a + (b - a) * f;
-      v = format_number(x) + (unit.empty() ? "" : " " + unit);
+      v = fmt("%.6g", x) + (unit.empty() ? "" : " " + unit);
     }
     k.values.push_back(v);
     k.labels.push_back(v);
@@ -283,20 +275,20 @@ std::vector<std::string> split_top_level(std::string_view text) {
     } else if ((ch == ']' || ch == '}') && depth > 0) {
       --depth;
     } else if (ch == ',' && depth == 0) {
-      out.push_back(trim(cur));
+      out.emplace_back(trim(cur));
       cur.clear();
       continue;
     }
     cur += ch;
   }
-  out.push_back(trim(cur));
+  out.emplace_back(trim(cur));
   return out;
 }
 
 SweepKey parse_key_option(const std::string& option, const std::string& flag) {
   const auto eq = option.find('=');
   if (eq == std::string::npos || eq == 0) throw ConfigError(flag + " " + option + ": expected key.path=v1,v2,...");
-  const std::string path = trim(option.substr(0, eq));
+  const std::string path(trim(option.substr(0, eq)));
   const std::string rhs = option.substr(eq + 1);
   const std::string where = flag + " " + path;
   check_path(path, where);
@@ -439,7 +431,7 @@ SweepDefinition combine_sweep(const std::optional<SweepDefinition>& block, const
   double n = 1;
   for (const auto& a : d.axes) n *= static_cast<double>(a.size());
   if (n > static_cast<double>(kMaxPoints))
-    throw ConfigError("sweep: " + format_number(n) + " points; at most " + std::to_string(kMaxPoints));
+    throw ConfigError("sweep: " + fmt("%.6g", n) + " points; at most " + std::to_string(kMaxPoints));
   return d;
 }
 

@@ -7,17 +7,14 @@
 #include <numeric>
 #include <sstream>
 
+#include "analysis/strings.hpp"
+
 namespace navmc::app {
 namespace h5 = analysis::h5;
+using analysis::fmt;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 double attr_or_nan(const h5::Group& g, const std::string& key) {
   return g.has_attr(key) ? g.attr_double(key) : kNaN;
@@ -235,18 +232,15 @@ double interpolate_crossing(double x0, double y0, double x1, double y1, double y
   return log_x ? std::exp(u) : u;
 }
 
-SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetrics>& metrics) {
-  SweepTable t;
-  const std::size_t n = metrics.size();
-  t.varied = def.varied_keys();
+namespace {
 
+// The point column and one column per varied key (numeric when every label is a quantity).
+void varied_columns(const SweepDefinition& def, std::size_t n, SweepTable& t, std::vector<NumericKey>& numeric) {
   SweepColumn point;
   point.name = "point";
   point.type = SweepColumn::Type::integer;
   for (std::size_t p = 0; p < n; ++p) point.integer.push_back(static_cast<std::int64_t>(p));
   t.columns.push_back(point);
-
-  std::vector<NumericKey> numeric;
   for (const std::string& key : t.varied) {
     std::vector<std::string> labels;
     for (std::size_t p = 0; p < n; ++p)
@@ -267,7 +261,10 @@ SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetric
     numeric.push_back(nk);
     t.columns.push_back(c);
   }
+}
 
+// The metric columns (sweep_table.hpp); returns the most outages a point has.
+std::size_t metric_columns(const std::vector<PointMetrics>& metrics, SweepTable& t) {
   auto col = [&](const char* name, const char* units, double PointMetrics::*field) {
     std::vector<double> v;
     for (const auto& m : metrics) v.push_back(m.*field);
@@ -306,73 +303,91 @@ SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetric
     t.columns.push_back(dom);
     col("dominant_source_share", "1", &PointMetrics::dominant_source_share);
   }
+  return outages;
+}
 
-  // Targets.
-  if (def.targets.empty()) return t;
-  std::vector<bool> all(n, true);
-  for (const SweepTarget& tg : def.targets) {
-    const SweepColumn* c = t.column(tg.metric);
-    if (c == nullptr || c->type != SweepColumn::Type::real)
-      throw ConfigError("target " + tg.describe() + ": the points have no column '" + tg.metric + "'" +
-                        (tg.metric.rfind("outage_", 0) == 0 ? " (their scenario has " + std::to_string(outages) +
-                                                                  (outages == 1 ? " outage" : " outages") +
-                                                                  ", numbered from 0)"
-                                                            : ""));
-    TargetResult r;
-    r.target = tg;
-    const bool at_most = tg.sense == TargetSense::at_most;
-    auto worse = [&](double a, double b) { return at_most ? a > b : a < b; };
-    for (std::size_t p = 0; p < n; ++p) {
-      r.meets.push_back(tg.met_by(c->real[p]));
-      if (!r.meets.back()) all[p] = false;
-      if (r.meets.back() && (r.cheapest < 0 || worse(c->real[p], c->real[static_cast<std::size_t>(r.cheapest)])))
-        r.cheapest = static_cast<std::int64_t>(p);
+// The target's crossing along the single numeric varied key: interpolated between the
+// cheapest meeting point and its worse neighbour (in the key's order) that misses.
+void target_crossing(const SweepDefinition& def, const SweepTable& t, const std::vector<NumericKey>& numeric,
+                     const SweepColumn& c, TargetResult& r) {
+  const std::size_t n = c.real.size();
+  const bool at_most = r.target.sense == TargetSense::at_most;
+  auto worse = [&](double a, double b) { return at_most ? a > b : a < b; };
+  std::size_t numeric_keys = 0, key_col = 0;
+  for (std::size_t k = 0; k < t.varied.size(); ++k)
+    if (numeric[k].numeric) {
+      ++numeric_keys;
+      key_col = k;
     }
-    // Crossing of the target along the single numeric varied key.
-    std::size_t numeric_keys = 0, key_col = 0;
-    for (std::size_t k = 0; k < t.varied.size(); ++k)
-      if (numeric[k].numeric) {
-        ++numeric_keys;
-        key_col = k;
-      }
-    if (t.varied.size() != 1 || numeric_keys != 1) {
-      r.crossing_text = "no interpolation: it needs exactly one varied key with numeric values";
-    } else if (r.cheapest < 0) {
-      r.crossing_text = "no point meets the target";
-      r.crossing_key = t.varied[0];
-    } else {
-      r.crossing_key = t.varied[0];
-      const NumericKey& nk = numeric[key_col];
-      const SweepKey* key = def.key(t.varied[0]);
-      const auto [xmin, xmax] = std::minmax_element(nk.si.begin(), nk.si.end());
-      const bool log_x = key->spacing == SweepSpacing::log ||
-                         (key->spacing == SweepSpacing::list && *xmin > 0.0 && *xmax / *xmin >= 100.0);
-      std::vector<std::size_t> order(n);
-      std::iota(order.begin(), order.end(), std::size_t{0});
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nk.si[a] < nk.si[b]; });
-      const auto pos = static_cast<std::size_t>(
-          std::find(order.begin(), order.end(), static_cast<std::size_t>(r.cheapest)) - order.begin());
-      std::int64_t other = -1;
-      for (const std::size_t q : {pos - 1, pos + 1}) {
-        if (q >= n) continue;  // pos - 1 wraps for pos = 0
-        const std::size_t pq = order[q];
-        if (r.meets[pq] || std::isnan(c->real[pq])) continue;
-        if (other < 0 || worse(c->real[pq], c->real[static_cast<std::size_t>(other)])) other = static_cast<std::int64_t>(pq);
-      }
-      if (other < 0) {
-        r.crossing_text = "every neighbour of the cheapest point meets the target: the crossing lies outside the swept range";
-      } else {
-        const auto ch = static_cast<std::size_t>(r.cheapest), ot = static_cast<std::size_t>(other);
-        r.crossing = interpolate_crossing(nk.si[ch], c->real[ch], nk.si[ot], c->real[ot], tg.value, log_x);
-        r.crossing_text = std::isnan(r.crossing)
-                              ? "the metric is flat between the bracketing points"
-                              : display_value(nk, r.crossing) + ", " + (log_x ? "log-log" : "linear") +
-                                    " interpolation between points " + std::to_string(std::min(ch, ot)) + " and " +
-                                    std::to_string(std::max(ch, ot));
-      }
-    }
-    t.targets.push_back(r);
+  if (t.varied.size() != 1 || numeric_keys != 1) {
+    r.crossing_text = "no interpolation: it needs exactly one varied key with numeric values";
+    return;
   }
+  r.crossing_key = t.varied[0];
+  if (r.cheapest < 0) {
+    r.crossing_text = "no point meets the target";
+    return;
+  }
+  const NumericKey& nk = numeric[key_col];
+  const SweepKey* key = def.key(t.varied[0]);
+  const auto [xmin, xmax] = std::minmax_element(nk.si.begin(), nk.si.end());
+  const bool log_x = key->spacing == SweepSpacing::log ||
+                     (key->spacing == SweepSpacing::list && *xmin > 0.0 && *xmax / *xmin >= 100.0);
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nk.si[a] < nk.si[b]; });
+  const auto pos = static_cast<std::size_t>(
+      std::find(order.begin(), order.end(), static_cast<std::size_t>(r.cheapest)) - order.begin());
+  std::int64_t other = -1;
+  for (const std::size_t q : {pos - 1, pos + 1}) {
+    if (q >= n) continue;  // pos - 1 wraps for pos = 0
+    const std::size_t pq = order[q];
+    if (r.meets[pq] || std::isnan(c.real[pq])) continue;
+    if (other < 0 || worse(c.real[pq], c.real[static_cast<std::size_t>(other)])) other = static_cast<std::int64_t>(pq);
+  }
+  if (other < 0) {
+    r.crossing_text = "every neighbour of the cheapest point meets the target: the crossing lies outside the swept range";
+    return;
+  }
+  const auto ch = static_cast<std::size_t>(r.cheapest), ot = static_cast<std::size_t>(other);
+  r.crossing = interpolate_crossing(nk.si[ch], c.real[ch], nk.si[ot], c.real[ot], r.target.value, log_x);
+  r.crossing_text = std::isnan(r.crossing)
+                        ? "the metric is flat between the bracketing points"
+                        : display_value(nk, r.crossing) + ", " + (log_x ? "log-log" : "linear") +
+                              " interpolation between points " + std::to_string(std::min(ch, ot)) + " and " +
+                              std::to_string(std::max(ch, ot));
+}
+
+// One target: which points meet it, its cheapest point (the meeting one with the worst metric), its crossing.
+TargetResult evaluate_target(const SweepDefinition& def, const SweepTable& t, const std::vector<NumericKey>& numeric,
+                             const SweepTarget& tg, std::size_t outages) {
+  const SweepColumn* c = t.column(tg.metric);
+  if (c == nullptr || c->type != SweepColumn::Type::real)
+    throw ConfigError("target " + tg.describe() + ": the points have no column '" + tg.metric + "'" +
+                      (tg.metric.rfind("outage_", 0) == 0 ? " (their scenario has " + std::to_string(outages) +
+                                                                (outages == 1 ? " outage" : " outages") +
+                                                                ", numbered from 0)"
+                                                          : ""));
+  TargetResult r;
+  r.target = tg;
+  const bool at_most = tg.sense == TargetSense::at_most;
+  auto worse = [&](double a, double b) { return at_most ? a > b : a < b; };
+  for (std::size_t p = 0; p < c->real.size(); ++p) {
+    r.meets.push_back(tg.met_by(c->real[p]));
+    if (r.meets.back() && (r.cheapest < 0 || worse(c->real[p], c->real[static_cast<std::size_t>(r.cheapest)])))
+      r.cheapest = static_cast<std::int64_t>(p);
+  }
+  target_crossing(def, t, numeric, *c, r);
+  return r;
+}
+
+// The point meeting every target with the worst value of the first target's metric, and the `target` column.
+void mark_cheapest(const SweepDefinition& def, SweepTable& t) {
+  const std::size_t n = t.rows();
+  std::vector<bool> all(n, true);
+  for (const TargetResult& r : t.targets)
+    for (std::size_t p = 0; p < n; ++p)
+      if (!r.meets[p]) all[p] = false;
   const SweepColumn* first = t.column(def.targets.front().metric);
   const bool at_most = def.targets.front().sense == TargetSense::at_most;
   for (std::size_t p = 0; p < n; ++p) {
@@ -388,6 +403,19 @@ SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetric
   for (std::size_t p = 0; p < n; ++p)
     mark.text.push_back(static_cast<std::int64_t>(p) == t.cheapest ? "cheapest" : (all[p] ? "meets" : ""));
   t.columns.push_back(mark);
+}
+
+}  // namespace
+
+SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetrics>& metrics) {
+  SweepTable t;
+  t.varied = def.varied_keys();
+  std::vector<NumericKey> numeric;
+  varied_columns(def, metrics.size(), t, numeric);
+  const std::size_t outages = metric_columns(metrics, t);
+  if (def.targets.empty()) return t;
+  for (const SweepTarget& tg : def.targets) t.targets.push_back(evaluate_target(def, t, numeric, tg, outages));
+  mark_cheapest(def, t);
   return t;
 }
 

@@ -347,63 +347,97 @@ double model_avar(const AxisFit& a, double tau) {
 
 double model_adev(const AxisFit& a, double tau) { return std::sqrt(model_avar(a, tau)); }
 
-AllanFit fit_allan(const AllanCurve& d, const AllanFitOptions& opt) {
-  const auto K = static_cast<Eigen::Index>(d.tau.size());
-  if (d.cluster_size.size() != d.tau.size() || d.adev.rows() != K || d.adev.cols() < 1)
-    throw std::invalid_argument("fit_allan: tau, cluster_size and adev rows disagree");
-  if (opt.passes < 1) throw std::invalid_argument("fit_allan: passes must be >= 1");
-  const auto axes = static_cast<std::size_t>(d.adev.cols());
+namespace {
 
-  // Valid rows per axis.
-  std::vector<std::vector<Eigen::Index>> rows(axes);
+// The taus of each axis with a positive, finite ADEV and at least 2 clusters,
+// and the span of taus over all axes.
+struct ValidRows {
+  std::vector<std::vector<Eigen::Index>> rows;  // per axis
   double tau_first = 0.0, tau_last = 0.0;
+};
+
+ValidRows valid_rows(const AllanCurve& d) {
+  const auto K = static_cast<Eigen::Index>(d.tau.size());
+  const auto axes = static_cast<std::size_t>(d.adev.cols());
+  ValidRows v;
+  v.rows.resize(axes);
   for (std::size_t a = 0; a < axes; ++a) {
+    std::vector<Eigen::Index>& rows = v.rows[a];
     for (Eigen::Index i = 0; i < K; ++i) {
-      const double v = d.adev(i, static_cast<Eigen::Index>(a));
+      const double x = d.adev(i, static_cast<Eigen::Index>(a));
       const std::int64_t m = d.cluster_size[static_cast<std::size_t>(i)];
-      if (std::isfinite(v) && v > 0.0 && d.tau[static_cast<std::size_t>(i)] > 0.0 && m >= 1 && 2 * m <= d.samples)
-        rows[a].push_back(i);
+      if (std::isfinite(x) && x > 0.0 && d.tau[static_cast<std::size_t>(i)] > 0.0 && m >= 1 && 2 * m <= d.samples)
+        rows.push_back(i);
     }
-    if (rows[a].size() < 2)
+    if (rows.size() < 2)
       throw std::invalid_argument("axis " + std::to_string(a) +
                                   " (0-based) has fewer than 2 taus with a positive, finite ADEV (a constant signal?)");
-    const double t0 = d.tau[static_cast<std::size_t>(rows[a].front())], t1 = d.tau[static_cast<std::size_t>(rows[a].back())];
-    tau_first = a == 0 ? t0 : std::min(tau_first, t0);
-    tau_last = a == 0 ? t1 : std::max(tau_last, t1);
+    const double t0 = d.tau[static_cast<std::size_t>(rows.front())], t1 = d.tau[static_cast<std::size_t>(rows.back())];
+    v.tau_first = a == 0 ? t0 : std::min(v.tau_first, t0);
+    v.tau_last = a == 0 ? t1 : std::max(v.tau_last, t1);
   }
-  const double T_lo = opt.min_correlation_time > 0.0 ? opt.min_correlation_time : tau_first;
-  const double T_hi = opt.max_correlation_time > 0.0 ? opt.max_correlation_time : tau_last;
-  const bool gm_on = opt.gauss_markov && T_lo > 0.0 && T_hi >= T_lo;
+  return v;
+}
 
-  Mask base{};
-  base[ix::q] = opt.quantization;
-  base[ix::white] = opt.white;
-  base[ix::gm] = gm_on;
-  base[ix::rw] = opt.random_walk;
-  base[ix::ramp] = opt.ramp;
-  std::vector<Mask> masks(axes, base);
+// The weighted problems and their solution, pass by pass (allan_fit.hpp "The fit").
+class TriadFit {
+ public:
+  TriadFit(const AllanCurve& d, const AllanFitOptions& opt, const ValidRows& v)
+      : d_(d), opt_(opt), rows_(v.rows), axes_(v.rows.size()), prob_(axes_), coeffs_(axes_) {
+    T_lo_ = opt.min_correlation_time > 0.0 ? opt.min_correlation_time : v.tau_first;
+    T_hi_ = opt.max_correlation_time > 0.0 ? opt.max_correlation_time : v.tau_last;
+    gm_on_ = opt.gauss_markov && T_lo_ > 0.0 && T_hi_ >= T_lo_;
+    Mask base{};
+    base[ix::q] = opt.quantization;
+    base[ix::white] = opt.white;
+    base[ix::gm] = gm_on_;
+    base[ix::rw] = opt.random_walk;
+    base[ix::ramp] = opt.ramp;
+    masks_.assign(axes_, base);
+    T_ = gm_on_ ? std::sqrt(T_lo_ * T_hi_) : 0.0;
+  }
 
-  std::vector<AxisProblem> prob(axes);
-  std::vector<Coeffs> coeffs(axes);
-  double T = gm_on ? std::sqrt(T_lo * T_hi) : 0.0;
-  auto set_weights = [&](bool from_fit) {
-    for (std::size_t a = 0; a < axes; ++a) {
-      AxisProblem& p = prob[a];
-      const std::size_t R = rows[a].size();
+  void run() {
+    for (int pass = 0; pass < opt_.passes; ++pass) {
+      set_weights(pass > 0);
+      solve_all();
+      if (pass > 0 && drop_optional_terms()) solve_all();
+    }
+  }
+
+  /// 1-sigma of ln T from the curvature of the profile chi2 (Delta chi2 = 1); NaN when not defined.
+  double correlation_time_log_se() const {
+    const double h = 0.05, l = std::log(T_);
+    if (!(l - h > std::log(T_lo_) && l + h < std::log(T_hi_))) return kNaN;
+    const double c0 = profile(prob_, masks_, T_), cp = profile(prob_, masks_, std::exp(l + h)),
+                 cm = profile(prob_, masks_, std::exp(l - h));
+    const double curv = (cp - 2.0 * c0 + cm) / (h * h);
+    return curv > 0.0 ? std::sqrt(2.0 / curv) : kNaN;
+  }
+
+  double T() const { return T_; }
+  const Coeffs& coeffs(std::size_t a) const { return coeffs_[a]; }
+  AxisSolution solution(std::size_t a) const { return solve_axis(prob_[a], masks_[a], T_); }
+
+ private:
+  void set_weights(bool from_fit) {
+    for (std::size_t a = 0; a < axes_; ++a) {
+      AxisProblem& p = prob_[a];
+      const std::size_t R = rows_[a].size();
       p.tau.resize(R);
       p.sqrt_w.resize(static_cast<Eigen::Index>(R));
       p.y.resize(static_cast<Eigen::Index>(R));
       for (std::size_t r = 0; r < R; ++r) {
-        const Eigen::Index i = rows[a][r];
-        const double tau = d.tau[static_cast<std::size_t>(i)];
-        const std::int64_t m = d.cluster_size[static_cast<std::size_t>(i)];
-        const double y = d.adev(i, static_cast<Eigen::Index>(a)) * d.adev(i, static_cast<Eigen::Index>(a));
-        double ref = y, edf = oadev_edf(d.samples, m, NoiseType::white_rate);
+        const Eigen::Index i = rows_[a][r];
+        const double tau = d_.tau[static_cast<std::size_t>(i)];
+        const std::int64_t m = d_.cluster_size[static_cast<std::size_t>(i)];
+        const double y = d_.adev(i, static_cast<Eigen::Index>(a)) * d_.adev(i, static_cast<Eigen::Index>(a));
+        double ref = y, edf = oadev_edf(d_.samples, m, NoiseType::white_rate);
         if (from_fit) {
-          const double v = avar_of(coeffs[a], T, tau);
+          const double v = avar_of(coeffs_[a], T_, tau);
           if (v > 0.0) {
             ref = v;
-            edf = oadev_edf_for_slope(d.samples, m, local_slope(coeffs[a], T, tau));
+            edf = oadev_edf_for_slope(d_.samples, m, local_slope(coeffs_[a], T_, tau));
           }
         }
         p.tau[r] = tau;
@@ -411,93 +445,121 @@ AllanFit fit_allan(const AllanCurve& d, const AllanFitOptions& opt) {
         p.sqrt_w(static_cast<Eigen::Index>(r)) = std::sqrt(edf / 2.0) / ref;  // w = edf / (2 AVAR_ref^2)
       }
     }
-  };
-  auto solve_all = [&]() {
-    if (gm_on && T_hi > T_lo) T = search_correlation_time(prob, masks, T_lo, T_hi);
-    for (std::size_t a = 0; a < axes; ++a) coeffs[a] = solve_axis(prob[a], masks[a], T).c;
-  };
+  }
 
-  for (int pass = 0; pass < opt.passes; ++pass) {
-    set_weights(pass > 0);
-    solve_all();
-    if (pass == 0) continue;
-    // Optional terms stay only when they lower chi2 by more than the threshold.
+  void solve_all() {
+    if (gm_on_ && T_hi_ > T_lo_) T_ = search_correlation_time(prob_, masks_, T_lo_, T_hi_);
+    for (std::size_t a = 0; a < axes_; ++a) coeffs_[a] = solve_axis(prob_[a], masks_[a], T_).c;
+  }
+
+  // Optional terms stay only when they lower chi2 by more than the threshold; true when one was dropped.
+  bool drop_optional_terms() {
     bool dropped = false;
-    for (std::size_t a = 0; a < axes; ++a) {
-      const double with = solve_axis(prob[a], masks[a], T).chi2;
+    for (std::size_t a = 0; a < axes_; ++a) {
+      const double with = solve_axis(prob_[a], masks_[a], T_).chi2;
       for (const int j : {ix::q, ix::ramp}) {
-        if (!masks[a][static_cast<std::size_t>(j)] || !(coeffs[a][static_cast<std::size_t>(j)] > 0.0)) continue;
-        Mask without = masks[a];
+        if (!masks_[a][static_cast<std::size_t>(j)] || !(coeffs_[a][static_cast<std::size_t>(j)] > 0.0)) continue;
+        Mask without = masks_[a];
         without[static_cast<std::size_t>(j)] = false;
-        if (solve_axis(prob[a], without, T).chi2 - with < opt.keep_threshold) {
-          masks[a] = without;
+        if (solve_axis(prob_[a], without, T_).chi2 - with < opt_.keep_threshold) {
+          masks_[a] = without;
           dropped = true;
         }
       }
     }
-    if (dropped) solve_all();
+    return dropped;
   }
+
+  const AllanCurve& d_;
+  const AllanFitOptions& opt_;
+  const std::vector<std::vector<Eigen::Index>>& rows_;
+  std::size_t axes_;
+  std::vector<AxisProblem> prob_;
+  std::vector<Coeffs> coeffs_;
+  std::vector<Mask> masks_;
+  double T_lo_ = 0.0, T_hi_ = 0.0, T_ = 0.0;
+  bool gm_on_ = false;
+};
+
+// The terms of axis a from its coefficients: values, standard errors, the taus each dominates,
+// the fitted ADEV's minimum.
+AxisFit axis_terms(const TriadFit& fit, std::size_t a, const ValidRows& v) {
+  const Coeffs& c = fit.coeffs(a);
+  const double T = fit.T();
+  AxisFit f;
+  f.terms.quantization = std::sqrt(c[ix::q]);
+  f.terms.white = std::sqrt(c[ix::white]);
+  f.terms.gm_sigma = std::sqrt(c[ix::gm]);
+  f.terms.gm_correlation_time = f.terms.gm_sigma > 0.0 ? T : 0.0;
+  f.terms.random_walk = std::sqrt(c[ix::rw]);
+  f.ramp = std::sqrt(c[ix::ramp]);
+  f.bias_instability = gauss_markov_peak(f.terms.gm_sigma, f.terms.gm_correlation_time).adev / flicker_floor_factor();
+
+  const AxisSolution s = fit.solution(a);
+  f.chi2 = s.chi2;
+  standard_errors(s, c, f);
+  const auto dom = dominance(c, T, v.tau_first, v.tau_last);
+  f.quantization_range = dom[ix::q];
+  f.white_range = dom[ix::white];
+  f.gauss_markov_range = dom[ix::gm];
+  f.random_walk_range = dom[ix::rw];
+  f.ramp_range = dom[ix::ramp];
+
+  minimum_of_fit(f, v.tau_first, v.tau_last);
+  return f;
+}
+
+// The fitted curve of axis a and the intervals of the data, edf from the fitted model's local slope.
+void axis_curves(const AllanCurve& d, const AllanFitOptions& opt, const std::vector<Eigen::Index>& rows,
+                 const Coeffs& c, double T, std::size_t a, AxisFit& f, AllanFit& out) {
+  const auto K = static_cast<Eigen::Index>(d.tau.size());
+  for (Eigen::Index i = 0; i < K; ++i) {
+    const double tau = d.tau[static_cast<std::size_t>(i)];
+    const std::int64_t m = d.cluster_size[static_cast<std::size_t>(i)];
+    const double v = d.adev(i, static_cast<Eigen::Index>(a));
+    const auto ai = static_cast<Eigen::Index>(a);
+    out.fit(i, ai) = model_adev(f, tau);
+    const bool valid = std::find(rows.begin(), rows.end(), i) != rows.end();
+    if (!valid) {
+      out.edf(i, ai) = out.lower(i, ai) = out.upper(i, ai) = kNaN;
+      continue;
+    }
+    out.edf(i, ai) = oadev_edf_for_slope(d.samples, m, local_slope(c, T, tau));
+    const Interval ci = adev_interval(v, out.edf(i, ai), opt.confidence);
+    out.lower(i, ai) = ci.lower;
+    out.upper(i, ai) = ci.upper;
+    ++f.taus_used;
+    if (ci.contains(out.fit(i, ai))) ++f.taus_inside;
+  }
+}
+
+}  // namespace
+
+AllanFit fit_allan(const AllanCurve& d, const AllanFitOptions& opt) {
+  const auto K = static_cast<Eigen::Index>(d.tau.size());
+  if (d.cluster_size.size() != d.tau.size() || d.adev.rows() != K || d.adev.cols() < 1)
+    throw std::invalid_argument("fit_allan: tau, cluster_size and adev rows disagree");
+  if (opt.passes < 1) throw std::invalid_argument("fit_allan: passes must be >= 1");
+  const auto axes = static_cast<std::size_t>(d.adev.cols());
+  const ValidRows v = valid_rows(d);
+  TriadFit fit(d, opt, v);
+  fit.run();
 
   AllanFit out;
   bool any_gm = false;
-  for (std::size_t a = 0; a < axes; ++a) any_gm = any_gm || coeffs[a][ix::gm] > 0.0;
-  out.correlation_time = any_gm ? T : 0.0;
+  for (std::size_t a = 0; a < axes; ++a) any_gm = any_gm || fit.coeffs(a)[ix::gm] > 0.0;
+  out.correlation_time = any_gm ? fit.T() : 0.0;
   if (any_gm) {
-    // 1-sigma of ln T from the curvature of the profile chi2 (Delta chi2 = 1).
-    const double h = 0.05, l = std::log(T);
-    if (l - h > std::log(T_lo) && l + h < std::log(T_hi)) {
-      const double c0 = profile(prob, masks, T), cp = profile(prob, masks, std::exp(l + h)),
-                   cm = profile(prob, masks, std::exp(l - h));
-      const double curv = (cp - 2.0 * c0 + cm) / (h * h);
-      if (curv > 0.0) out.correlation_time_log_se = std::sqrt(2.0 / curv);
-    }
+    const double se = fit.correlation_time_log_se();
+    if (!std::isnan(se)) out.correlation_time_log_se = se;
   }
   out.fit.resize(K, static_cast<Eigen::Index>(axes));
   out.edf.resize(K, static_cast<Eigen::Index>(axes));
   out.lower.resize(K, static_cast<Eigen::Index>(axes));
   out.upper.resize(K, static_cast<Eigen::Index>(axes));
   for (std::size_t a = 0; a < axes; ++a) {
-    const Coeffs& c = coeffs[a];
-    AxisFit f;
-    f.terms.quantization = std::sqrt(c[ix::q]);
-    f.terms.white = std::sqrt(c[ix::white]);
-    f.terms.gm_sigma = std::sqrt(c[ix::gm]);
-    f.terms.gm_correlation_time = f.terms.gm_sigma > 0.0 ? T : 0.0;
-    f.terms.random_walk = std::sqrt(c[ix::rw]);
-    f.ramp = std::sqrt(c[ix::ramp]);
-    f.bias_instability = gauss_markov_peak(f.terms.gm_sigma, f.terms.gm_correlation_time).adev / flicker_floor_factor();
-
-    const AxisSolution s = solve_axis(prob[a], masks[a], T);
-    f.chi2 = s.chi2;
-    standard_errors(s, c, f);
-    const auto dom = dominance(c, T, tau_first, tau_last);
-    f.quantization_range = dom[ix::q];
-    f.white_range = dom[ix::white];
-    f.gauss_markov_range = dom[ix::gm];
-    f.random_walk_range = dom[ix::rw];
-    f.ramp_range = dom[ix::ramp];
-
-    minimum_of_fit(f, tau_first, tau_last);
-
-    // Intervals of the data, edf from the fitted model's local slope.
-    for (Eigen::Index i = 0; i < K; ++i) {
-      const double tau = d.tau[static_cast<std::size_t>(i)];
-      const std::int64_t m = d.cluster_size[static_cast<std::size_t>(i)];
-      const double v = d.adev(i, static_cast<Eigen::Index>(a));
-      const auto ai = static_cast<Eigen::Index>(a);
-      out.fit(i, ai) = model_adev(f, tau);
-      const bool valid = std::find(rows[a].begin(), rows[a].end(), i) != rows[a].end();
-      if (!valid) {
-        out.edf(i, ai) = out.lower(i, ai) = out.upper(i, ai) = kNaN;
-        continue;
-      }
-      out.edf(i, ai) = oadev_edf_for_slope(d.samples, m, local_slope(c, T, tau));
-      const Interval ci = adev_interval(v, out.edf(i, ai), opt.confidence);
-      out.lower(i, ai) = ci.lower;
-      out.upper(i, ai) = ci.upper;
-      ++f.taus_used;
-      if (ci.contains(out.fit(i, ai))) ++f.taus_inside;
-    }
+    AxisFit f = axis_terms(fit, a, v);
+    axis_curves(d, opt, v.rows[a], fit.coeffs(a), fit.T(), a, f, out);
     out.axes.push_back(f);
   }
   return out;

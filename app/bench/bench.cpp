@@ -17,9 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/strings.hpp"
 #include "app/commands.hpp"
-#include "config/filter_words.hpp"
 #include "app/run.hpp"
+#include "config/filter_words.hpp"
 #include "config/scenario.hpp"
 #include "nav/core/cpu.hpp"
 #include "engine/covariance.hpp"
@@ -28,6 +29,7 @@
 
 namespace navmc::app {
 namespace fs = std::filesystem;
+using analysis::fmt;
 
 namespace {
 
@@ -120,12 +122,6 @@ MemoryRun memory_run(const std::vector<std::string>& args, long trials) {
   m.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   m.peak_rss_kb = ru.ru_maxrss;  // kilobytes on Linux
   return m;
-}
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 // Covariance-interval accuracy: the same trials (same random streams) with
@@ -277,8 +273,6 @@ int accuracy_mode(const BenchCommand& c, const std::string& scenario, const std:
   return kExitOk;
 }
 
-}  // namespace
-
 // --covariance: the cost of one covariance analysis against the scenario's
 // Monte Carlo, all on one thread (best of --repeats each).
 int covariance_mode(const BenchCommand& c, const std::string& scenario, const std::string& date,
@@ -337,6 +331,119 @@ int covariance_mode(const BenchCommand& c, const std::string& scenario, const st
   return kExitOk;
 }
 
+// The timing runs' CSV: one value per row, the run's date, machine and scenario on each.
+struct TimingCsv {
+  std::ofstream& csv;
+  const std::string& date;
+  const std::string& machine;
+  long cores;
+  const std::string& name;
+  void row(const std::string& metric, const std::string& st, int k, int threads, long trials, double value,
+           const std::string& unit) const {
+    csv << '"' << date << "\",\"" << machine << "\"," << cores << ',' << name << ',' << metric << ',' << st << ','
+        << k << ',' << threads << ',' << trials << ',' << fmt("%.6g", value) << ',' << unit << '\n';
+  }
+};
+
+// The cost per trial-epoch of one state variant at one covariance interval, from 1 to
+// max_threads threads (best of the repeats; `steps` IMU intervals per trial); a table line and
+// its CSV rows. False when interrupted.
+bool time_variant(const BenchCommand& c, const Scenario& s, const sim::Truth& truth, const std::string& st, int k,
+                  std::int64_t steps, const TimingCsv& out) {
+  const int N = nav::state_layout(s.filter.options).size;
+  std::vector<Timing> per_thread;
+  for (int t = 1; t <= c.max_threads; ++t) {
+    Timing tm;
+    tm.states = st;
+    tm.N = N;
+    tm.interval = k;
+    tm.threads = t;
+    tm.trials = static_cast<std::int64_t>(c.trials_per_thread) * t;
+    tm.steps = steps;
+    tm.best_wall = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < c.repeats; ++r) {
+      RunOptions opt;
+      opt.threads = t;
+      opt.quiet = true;
+      opt.trial_count = tm.trials;
+      opt.stop = &stop_flag();
+      const RunResult res = run_monte_carlo(s, truth, opt);
+      if (!res.complete) return false;
+      tm.best_wall = std::min(tm.best_wall, res.seconds);
+    }
+    tm.ns_per_core = tm.best_wall * t / (static_cast<double>(tm.trials) * static_cast<double>(steps)) * 1e9;
+    per_thread.push_back(tm);
+    out.row("ns_per_trial_epoch_per_core", st, k, t, static_cast<long>(tm.trials), tm.ns_per_core, "ns");
+  }
+  const Timing& one = per_thread.front();
+  const Timing& last = per_thread.back();
+  const double speedup = (static_cast<double>(last.trials) / last.best_wall) /
+                         (static_cast<double>(one.trials) / one.best_wall);
+  const double rtf = 1e9 / (one.ns_per_core * s.imu.rate_hz);
+  const double hour = one.ns_per_core * 1e-9 * 3600.0 * s.imu.rate_hz;
+  if (c.max_threads > 1)
+    out.row("speedup_1_to_" + std::to_string(c.max_threads) + "_threads", st, k, c.max_threads,
+            static_cast<long>(last.trials), speedup, "x");
+  out.row("realtime_factor_per_core", st, k, 1, static_cast<long>(one.trials), rtf, "x");
+  out.row("one_hour_trial_core_seconds", st, k, 1, static_cast<long>(one.trials), hour, "s");
+  std::printf("  %-28s %5d %4d  %14.0f  %16s  %9s  %14.0f  %12.3f\n", st.c_str(), N, k, one.ns_per_core,
+              c.max_threads > 1 ? fmt("%.0f", last.ns_per_core).c_str() : "-",
+              c.max_threads > 1 ? fmt("%.2fx", speedup).c_str() : "-", rtf, hour);
+  std::fflush(stdout);
+  return true;
+}
+
+// The peak memory of `navmc run` for each trial count, in child processes.
+void memory_runs(const BenchCommand& c, const std::string& scenario, const Scenario& base,
+                 const std::vector<long>& rss_trials, long cores, const TimingCsv& out) {
+  std::printf("\n  peak memory of `navmc run` (child processes; duration %s, per-trial output off, all cores):\n",
+              c.rss_duration.c_str());
+  std::printf("  %10s  %14s  %10s\n", "trials", "peak RSS [MB]", "wall [s]");
+  const fs::path tmp = fs::temp_directory_path() / ("navmc-bench-" + std::to_string(getpid()) + ".h5");
+  std::vector<MemoryRun> runs;
+  for (const long n : rss_trials) {
+    std::vector<std::string> args = {"run", scenario, "--trials", std::to_string(n), "--quiet", "--force", "-o",
+                                     tmp.string(), "--set", "duration=" + c.rss_duration, "--set",
+                                     "output.per_trial=false"};
+    for (const auto& kv : c.set) {
+      args.push_back("--set");
+      args.push_back(kv);
+    }
+    if (!base.gnss.outages.empty()) {  // outages may fall outside the shortened run; memory does not depend on them
+      args.push_back("--set");
+      args.push_back("gnss.outages=[]");
+    }
+    const MemoryRun m = memory_run(args, n);
+    runs.push_back(m);
+    if (m.status != 0) {
+      std::printf("  %10ld  %14s  %10.1f   (navmc run exited with %d)\n", n, "failed", m.wall, m.status);
+      continue;
+    }
+    std::printf("  %10ld  %14.1f  %10.1f\n", n, m.peak_rss_kb / 1024.0, m.wall);
+    out.row("peak_rss", "", base.filter.options.covariance_interval, static_cast<int>(cores), n, m.peak_rss_kb / 1024.0, "MB");
+    out.row("memory_run_wall", "", base.filter.options.covariance_interval, static_cast<int>(cores), n, m.wall, "s");
+  }
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  if (runs.size() >= 2 && runs.front().status == 0 && runs.back().status == 0)
+    std::printf("  growth from %ld to %ld trials: %+.1f MB\n", runs.front().trials, runs.back().trials,
+                (runs.back().peak_rss_kb - runs.front().peak_rss_kb) / 1024.0);
+}
+
+// One of the other modes (--covariance, --accuracy); a failure to load is bad input.
+int other_mode(int (*mode)(const BenchCommand&, const std::string&, const std::string&, const std::string&, long),
+               const BenchCommand& c, const std::string& scenario, const std::string& date, const std::string& machine,
+               long cores) {
+  try {
+    return mode(c, scenario, date, machine, cores);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "navmc: error: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
 int cmd_bench(const BenchCommand& c) {
   const std::string scenario =
       c.scenario.empty() ? std::string(NAVMC_DEFAULT_SCENARIO_DIR) + "/default.yaml" : c.scenario;
@@ -352,22 +459,8 @@ int cmd_bench(const BenchCommand& c) {
   }
   const std::string date = utc_now(), machine = cpu_model();
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
-  if (c.covariance) {
-    try {
-      return covariance_mode(c, scenario, date, machine, cores);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "navmc: error: %s\n", e.what());
-      return kExitBadInput;
-    }
-  }
-  if (c.accuracy) {
-    try {
-      return accuracy_mode(c, scenario, date, machine, cores);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "navmc: error: %s\n", e.what());
-      return kExitBadInput;
-    }
-  }
+  if (c.covariance) return other_mode(covariance_mode, c, scenario, date, machine, cores);
+  if (c.accuracy) return other_mode(accuracy_mode, c, scenario, date, machine, cores);
 
   Scenario base;
   sim::Truth truth;
@@ -386,11 +479,11 @@ int cmd_bench(const BenchCommand& c) {
   std::ofstream csv;
   if (!open_csv(out, csv)) return kExitBadInput;
 
-  const std::int64_t steps = base.imu_steps();
   std::printf("navmc bench  (navmc %s, %s)\n", navmc::version, date.c_str());
   std::printf("  machine: %s, %ld cores online; build %s\n", machine.c_str(), cores, build_flavour().c_str());
   std::printf("  scenario: %s (%s), %.0f s at %.0f Hz = %lld trial-epochs per trial; discretization %s\n",
-              base.name.c_str(), scenario.c_str(), base.duration, base.imu.rate_hz, static_cast<long long>(steps),
+              base.name.c_str(), scenario.c_str(), base.duration, base.imu.rate_hz,
+              static_cast<long long>(base.imu_steps()),
               std::string(words::text_of(base.filter.options.discretization)).c_str());
   std::printf("  truth (shared by all trials): %.0f ns per epoch, generated once\n", truth_ns);
   std::printf("  each point: best of %d runs of %d trials per thread; per core = wall x threads / trial-epochs\n\n",
@@ -398,16 +491,11 @@ int cmd_bench(const BenchCommand& c) {
   std::fflush(stdout);
 
   csv << "date,machine,cores,scenario,metric,states,covariance_interval,threads,trials,value,unit\n";
-  auto row = [&](const std::string& metric, const std::string& st, int k, int threads, long trials, double value,
-                 const std::string& unit) {
-    csv << '"' << date << "\",\"" << machine << "\"," << cores << ',' << base.name << ',' << metric << ',' << st << ','
-        << k << ',' << threads << ',' << trials << ',' << fmt("%.6g", value) << ',' << unit << '\n';
-  };
-  row("truth_ns_per_epoch", "", 0, 1, 0, truth_ns, "ns");
+  const TimingCsv rows{csv, date, machine, cores, base.name};
+  rows.row("truth_ns_per_epoch", "", 0, 1, 0, truth_ns, "ns");
 
   std::printf("  %-28s %5s %4s  %14s  %16s  %9s  %14s  %12s\n", "states", "N", "k", "ns/epoch 1 thr",
               "ns/epoch/core 2 thr", "speed-up", "real-time x/core", "1 h trial [s]");
-  std::vector<Timing> all;
   for (const std::string& st : states) {
     for (const int k : intervals) {
       std::vector<std::string> set = c.set;
@@ -420,84 +508,10 @@ int cmd_bench(const BenchCommand& c) {
         std::fprintf(stderr, "navmc: error: %s\n", e.what());
         return kExitBadInput;
       }
-      const int N = nav::state_layout(s.filter.options).size;
-      std::vector<Timing> per_thread;
-      for (int t = 1; t <= c.max_threads; ++t) {
-        Timing tm;
-        tm.states = st;
-        tm.N = N;
-        tm.interval = k;
-        tm.threads = t;
-        tm.trials = static_cast<std::int64_t>(c.trials_per_thread) * t;
-        tm.steps = steps;
-        tm.best_wall = std::numeric_limits<double>::infinity();
-        for (int r = 0; r < c.repeats; ++r) {
-          RunOptions opt;
-          opt.threads = t;
-          opt.quiet = true;
-          opt.trial_count = tm.trials;
-          opt.stop = &stop_flag();
-          const RunResult res = run_monte_carlo(s, truth, opt);
-          if (!res.complete) return kExitInterrupted;
-          tm.best_wall = std::min(tm.best_wall, res.seconds);
-        }
-        tm.ns_per_core = tm.best_wall * t / (static_cast<double>(tm.trials) * static_cast<double>(steps)) * 1e9;
-        per_thread.push_back(tm);
-        all.push_back(tm);
-        row("ns_per_trial_epoch_per_core", st, k, t, static_cast<long>(tm.trials), tm.ns_per_core, "ns");
-      }
-      const Timing& one = per_thread.front();
-      const Timing& last = per_thread.back();
-      const double speedup = (static_cast<double>(last.trials) / last.best_wall) /
-                             (static_cast<double>(one.trials) / one.best_wall);
-      const double rtf = 1e9 / (one.ns_per_core * s.imu.rate_hz);
-      const double hour = one.ns_per_core * 1e-9 * 3600.0 * s.imu.rate_hz;
-      if (c.max_threads > 1)
-        row("speedup_1_to_" + std::to_string(c.max_threads) + "_threads", st, k, c.max_threads,
-            static_cast<long>(last.trials), speedup, "x");
-      row("realtime_factor_per_core", st, k, 1, static_cast<long>(one.trials), rtf, "x");
-      row("one_hour_trial_core_seconds", st, k, 1, static_cast<long>(one.trials), hour, "s");
-      std::printf("  %-28s %5d %4d  %14.0f  %16s  %9s  %14.0f  %12.3f\n", st.c_str(), N, k, one.ns_per_core,
-                  c.max_threads > 1 ? fmt("%.0f", last.ns_per_core).c_str() : "-",
-                  c.max_threads > 1 ? fmt("%.2fx", speedup).c_str() : "-", rtf, hour);
-      std::fflush(stdout);
+      if (!time_variant(c, s, truth, st, k, base.imu_steps(), rows)) return kExitInterrupted;
     }
   }
-
-  if (!c.no_rss) {
-    std::printf("\n  peak memory of `navmc run` (child processes; duration %s, per-trial output off, all cores):\n",
-                c.rss_duration.c_str());
-    std::printf("  %10s  %14s  %10s\n", "trials", "peak RSS [MB]", "wall [s]");
-    const fs::path tmp = fs::temp_directory_path() / ("navmc-bench-" + std::to_string(getpid()) + ".h5");
-    std::vector<MemoryRun> runs;
-    for (const long n : rss_trials) {
-      std::vector<std::string> args = {"run", scenario, "--trials", std::to_string(n), "--quiet", "--force", "-o",
-                                       tmp.string(), "--set", "duration=" + c.rss_duration, "--set",
-                                       "output.per_trial=false"};
-      for (const auto& kv : c.set) {
-        args.push_back("--set");
-        args.push_back(kv);
-      }
-      if (!base.gnss.outages.empty()) {  // outages may fall outside the shortened run; memory does not depend on them
-        args.push_back("--set");
-        args.push_back("gnss.outages=[]");
-      }
-      const MemoryRun m = memory_run(args, n);
-      runs.push_back(m);
-      if (m.status != 0) {
-        std::printf("  %10ld  %14s  %10.1f   (navmc run exited with %d)\n", n, "failed", m.wall, m.status);
-        continue;
-      }
-      std::printf("  %10ld  %14.1f  %10.1f\n", n, m.peak_rss_kb / 1024.0, m.wall);
-      row("peak_rss", "", base.filter.options.covariance_interval, static_cast<int>(cores), n, m.peak_rss_kb / 1024.0, "MB");
-      row("memory_run_wall", "", base.filter.options.covariance_interval, static_cast<int>(cores), n, m.wall, "s");
-    }
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    if (runs.size() >= 2 && runs.front().status == 0 && runs.back().status == 0)
-      std::printf("  growth from %ld to %ld trials: %+.1f MB\n", runs.front().trials, runs.back().trials,
-                  (runs.back().peak_rss_kb - runs.front().peak_rss_kb) / 1024.0);
-  }
+  if (!c.no_rss) memory_runs(c, scenario, base, rss_trials, cores, rows);
   std::printf("\n  CSV: %s\n", out.string().c_str());
   return kExitOk;
 }
