@@ -1,4 +1,4 @@
-// Two string helpers the rooms above share (analysis/io's readers, config/,
+// The string helpers the rooms above share (analysis/io's readers, config/,
 // study/, app/): one definition each. Header only; no navmc types.
 #pragma once
 
@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace navmc::analysis {
 
@@ -21,6 +22,16 @@ namespace navmc::analysis {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, value);
   return buf;
+}
+
+/// The items with `sep` between them: join({"a", "b"}, ", ") is "a, b".
+[[nodiscard]] inline std::string join(const std::vector<std::string>& items, const char* sep) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) s += sep;
+    s += items[i];
+  }
+  return s;
 }
 
 }  // namespace navmc::analysis

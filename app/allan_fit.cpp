@@ -21,17 +21,9 @@
 namespace navmc::app {
 namespace fs = std::filesystem;
 using analysis::fmt;
+using analysis::join;
 
 namespace {
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) s += sep;
-    s += v[i];
-  }
-  return s;
-}
 
 void print_triad(const char* name, const analysis::AllanFit& f, const FitUnits& u, double confidence) {
   using analysis::AxisFit;

@@ -85,15 +85,6 @@ std::vector<std::string> aliases(int role) {
   return out;
 }
 
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) s += sep;
-    s += v[i];
-  }
-  return s;
-}
-
 // Without --columns: fields 1..7 of a file without header, else the header's role names.
 Columns default_columns(const std::vector<std::string>* header, std::size_t nfields, const std::string& path, int line) {
   Columns col{};
