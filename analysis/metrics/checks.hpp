@@ -11,7 +11,7 @@
 //   rms_sigma_ratio  the ensemble RMS over the filter's sigma stays within [lo, hi]
 // each over the epochs of a window [window_start, window_end].
 //
-// Plain data in, plain data out: the scenario parser (app/config/checks_config.hpp)
+// Plain data in, plain data out: the scenario parser (config/checks_config.hpp)
 // fills CheckSpec, the command line prints the results (app/check_report.hpp).
 #pragma once
 
