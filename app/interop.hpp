@@ -1,7 +1,7 @@
 // Interop (issue 21): `navmc export` writes one trial's data in the text
 // formats peers read, `navmc replay` runs navmc's filter on recorded data in
 // those formats. The formats: analysis/io/nav_text.hpp and
-// config/recorded_data.hpp (README "Interop: export and replay").
+// config/recorded_data.hpp (docs/INTEROP.md).
 #pragma once
 
 #include <cstdint>

@@ -24,7 +24,7 @@
 // unit of the group (position_ned: m, velocity_ned: m/s, attitude_ned: rad/deg,
 // accel_bias: m/s^2 (ug, mg), gyro_bias: rad/s (deg/h), scale factors and
 // cross-couplings: dimensionless (ppm)); shares accept "90%" or 0.9.
-// The statistics and their bounds are defined in README "Consistency checks".
+// The statistics and their bounds are defined in docs/CONSISTENCY.md.
 #pragma once
 
 #include <vector>

@@ -49,7 +49,7 @@ Eigen::Matrix<double, 9, 1> matrix_var(const sim::MatrixTerm& t, double floor) {
 // walk, and a Gauss-Markov state per axis with the configured correlation time
 // and steady sigma carries the instability. Without them, the bias state also
 // stands in for the instability with a random walk of PSD 2 sigma^2 / tau
-// (README "The filter": this under-covers some histories of the bias).
+// (docs/FILTER_MODELS.md: this under-covers some histories of the bias).
 void bias_model(const sim::SensorSpec& t, bool gm_states, Vector3d& psd, double& tau, Vector3d& gm_sigma) {
   psd = sq(t.random_walk);
   if (t.bias_instability.correlation_time > 0.0) {

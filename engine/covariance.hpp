@@ -40,7 +40,7 @@
 // same linear system about it (an open-loop filter's estimate propagates with
 // the same Phi the closed-loop INS error does), so both use this form; they
 // differ in a Monte-Carlo run only where an open-loop INS drifts far enough
-// for F and H evaluated on it to differ (README "Covariance analysis").
+// for F and H evaluated on it to differ (docs/COVARIANCE.md).
 // Every fix is taken: the analysis has no innovation gate.
 //
 // Fixed parts of the scenario's terms (`value`) give a deterministic error,

@@ -1,5 +1,5 @@
 // The scenario: everything a run needs, as plain structs in SI. The engine's
-// input; filled in one place by the command line's loader (app/scenario.cpp)
+// input; filled in one place by the scenario loader (config/scenario.cpp)
 // from YAML, presets, includes and --set overrides.
 #pragma once
 

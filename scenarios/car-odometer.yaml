@@ -1,6 +1,6 @@
 # The default car (scenarios/default.yaml: tactical IMU, 1 Hz GNSS, one 60 s
-# outage at 300 s, the 48-state filter) with land-vehicle aiding (README
-# "Land-vehicle aiding"): a 10 Hz odometer on the rear wheel with a 0.3 %
+# outage at 300 s, the 48-state filter) with land-vehicle aiding
+# (docs/LAND_VEHICLE.md): a 10 Hz odometer on the rear wheel with a 0.3 %
 # scale-factor error, the non-holonomic constraint with 5 cm/s of slip and
 # 3 cm/s of suspension motion, an IMU mounted to within 0.5 deg of the
 # vehicle's axes, and zero-velocity / zero-angular-rate updates in the
@@ -24,7 +24,7 @@ vehicle:
     lever_arm: [-1.4 m, 0.75 m, 0.4 m]   # body axes, IMU to the rear-left wheel's contact point
     scale_factor: {sigma: 0.3 %}
     noise: 0.02 m/s
-    quantization: 0.002 m                # distance per pulse (a 1 cm pulse at 10 Hz: README)
+    quantization: 0.002 m                # distance per pulse (a 1 cm pulse at 10 Hz: docs/LAND_VEHICLE.md)
 
 filter:
   aiding:

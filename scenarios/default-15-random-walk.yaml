@@ -3,7 +3,7 @@
 # and no state for the scale factors, cross-couplings and g-sensitivity of the
 # tactical IMU. It fails its own gate (--check): the attitude ANEES is above its
 # interval (overconfident) at most epochs. It ships to show what the gate
-# catches (README "The filter's models").
+# catches (docs/FILTER_MODELS.md).
 include: default.yaml
 name: default-15-random-walk
 filter:

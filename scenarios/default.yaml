@@ -6,8 +6,8 @@
 # factors and the cross-couplings (15 + 6 + 6 + 12 = 39 states), and carries
 # the g-sensitivity as 9 Schmidt consider states (never updated).
 # scenarios/default-15-random-walk.yaml is the plain 15-state filter on the
-# same car, which fails the gate (README "How the filter's models follow from
-# the scenario" measures each choice).
+# same car, which fails the gate (docs/FILTER_MODELS.md measures each
+# choice).
 name: default
 duration: 10 min
 trials: 200

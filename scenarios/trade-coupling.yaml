@@ -11,7 +11,7 @@
 #   navmc plot results/trade-coupling-sweep.h5
 #
 # Both filters take the satellites' errors as white while they persist over
-# a pass, so both are optimistic about their sigma (README, "GNSS
+# a pass, so both are optimistic about their sigma (docs/GNSS.md, "GNSS
 # satellites"); compare the RMS columns.
 name: trade-coupling
 duration: 6 min

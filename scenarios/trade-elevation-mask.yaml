@@ -13,7 +13,7 @@
 #
 # Every point uses the same seed (common random numbers). The loosely coupled
 # filter takes each fix as independent while the satellites' errors persist
-# over their passes, so its sigma is optimistic here (README, "GNSS
+# over their passes, so its sigma is optimistic here (docs/GNSS.md, "GNSS
 # satellites"); the RMS columns are the errors themselves.
 name: trade-elevation-mask
 duration: 6 min

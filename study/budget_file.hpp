@@ -1,5 +1,5 @@
-// The budget file of a covariance analysis (README "Covariance analysis and
-// error budget" documents the layout) and its final budget table as CSV:
+// The budget file of a covariance analysis (docs/COVARIANCE.md
+// documents the layout) and its final budget table as CSV:
 // what `navmc budget` writes, and each point of a covariance sweep.
 #pragma once
 

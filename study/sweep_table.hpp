@@ -93,7 +93,7 @@ struct SweepTable {
 SweepTable build_table(const SweepDefinition& def, const std::vector<PointMetrics>& metrics);
 
 /// Writes /sweep/table (a group of 1-D datasets, attribute `varied` and `columns`, `units` per
-/// column) and the target attributes of `sweep` (see the README).
+/// column) and the target attributes of `sweep` (see docs/SWEEP.md).
 void write_table(analysis::h5::Group& sweep, const SweepTable& table);
 
 /// The aligned text table (names wrapped at '_', units below) and the target report.

@@ -1,5 +1,4 @@
-// The text formats peers read (issue 21; README "Interop: export and
-// replay"): one run's IMU increments, GNSS fixes and truth as the files hold
+// The text formats peers read (issue 21; docs/INTEROP.md): one run's IMU increments, GNSS fixes and truth as the files hold
 // them, in the files' own units. config/recorded_data.hpp turns them into the
 // engine's records (frames, the initial state and its YAML).
 //   kf-gins  KF-GINS (i2Nav-WHU, commit f39bc2e of 2023) text files, whitespace separated:

@@ -1,4 +1,4 @@
-// The consistency gate; see checks.hpp and README "Consistency checks".
+// The consistency gate; see checks.hpp and docs/CONSISTENCY.md.
 //
 // Statistics (Bar-Shalom, Li, Kirubarajan 2001, sec. 5.4.2): at a consistent
 // filter N * ANEES_k ~ chi-square(N n) for N trials of an n-dof block, so each

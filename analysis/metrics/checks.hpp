@@ -2,7 +2,7 @@
 // conditions on the ensemble statistics of a run, each evaluated to a pass or
 // a failure with the measured value, the bound and what was compared.
 //
-// Kinds of condition (README "Consistency checks" defines the statistics):
+// Kinds of condition (docs/CONSISTENCY.md defines the statistics):
 //   nees_share       the share of epochs whose ANEES of a block lies inside its
 //                    chi-square interval is at least min_share
 //   nis_share        the same for the average NIS per GNSS update
@@ -22,7 +22,7 @@
 
 namespace navmc::analysis {
 
-/// One declared condition (see README "Consistency checks" for the keys).
+/// One declared condition (see docs/CONSISTENCY.md for the keys).
 struct CheckSpec {
   enum class Kind { nees_share, nis_share, mean_nis, rms_below, rms_sigma_ratio };
   /// How the components of a group are combined (rms_below, rms_sigma_ratio).

@@ -9,7 +9,7 @@ The kind of file is detected from its contents:
   allan  has /tau and /gyro/adev    (/tau (M), /{gyro,accel}/{adev,theory} (M x 3))
   sweep  has /sweep/table           (a group of 1-D columns with attribute `varied`, or a
                                      compound dataset) and /points/NNN laid out like runs
-  budget has /covariance and /budget (navmc budget; README "Covariance analysis")
+  budget has /covariance and /budget (navmc budget; docs/COVARIANCE.md)
 PNG files are written to DIR (default: RESULT_plots beside the input) and listed on
 standard output, one per line. Exit status: 0 ok, 2 unknown file, 3 missing package.
 """

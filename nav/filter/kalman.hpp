@@ -261,7 +261,7 @@ KalmanUpdateResult<N, M> joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Ma
 /// not keep P^+ positive semi-definite by construction: that takes an N^3
 /// factorization per scalar (measured with joseph_update<N, 1> in its place:
 /// tight coupling at 1.6x the loosely coupled cost per trial-epoch, against
-/// 1.0x with this; README "GNSS satellites"). Gate and rejection as
+/// 1.0x with this; docs/PERFORMANCE.md). Gate and rejection as
 /// joseph_update (dof 1).
 template <int N>
 KalmanUpdateResult<N, 1> scalar_joseph_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, double z,

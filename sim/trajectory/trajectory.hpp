@@ -1,7 +1,7 @@
 // A scenario's trajectory description (plain structs, SI, no YAML) and the
 // generator that turns it into the shared Truth. Segment semantics are
 // documented in sim/trajectory/SEGMENTS.md; the YAML syntax is parsed by
-// app/config/trajectory_config.hpp.
+// config/trajectory_config.hpp.
 //
 // Three mutually exclusive sources of motion:
 //  - segments (possibly none): a kinematic description from `start`;

@@ -1,4 +1,4 @@
-// The consistency gate (analysis/metrics/checks.hpp, app/config/checks_config.hpp,
+// The consistency gate (analysis/metrics/checks.hpp, config/checks_config.hpp,
 // app/check_report.hpp): parsing of the `checks:` block (strict keys, units,
 // errors with key path and file:line), the default gate, and the
 // evaluation of each kind of check on ensembles whose statistics are known by

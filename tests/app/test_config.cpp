@@ -148,7 +148,7 @@ TEST(Config, RoundTripThroughYamlText) {
   EXPECT_EQ(Node(back, "")["imu"]["gyro"]["noise"].size(), 3u);
 }
 
-// --- the land-vehicle blocks (app/config/vehicle_config.hpp, issue 20) ---
+// --- the land-vehicle blocks (config/vehicle_config.hpp, issue 20) ---
 
 namespace {
 constexpr double kDeg = kPi / 180.0;

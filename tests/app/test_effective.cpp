@@ -1,4 +1,4 @@
-// `navmc check` prints the effective values of every key (app/effective.cpp).
+// `navmc check` prints the effective values of every key (config/effective.cpp).
 // The block is scenario YAML: loaded back over the original file (which then
 // only contributes what the block leaves out: the trajectory segments) it must
 // give the same scenario, for every shipped scenario. This is what makes the

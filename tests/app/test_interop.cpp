@@ -72,7 +72,7 @@ TEST(Interop, ExportThenReplayGivesTheTrialsErrors) {
     const engine::ReplayResult r = engine::replay(s, d);
     // Bound: the files hold 17 significant digits, so the increments, the
     // initial state and the truth round-trip exactly up to the geodetic and
-    // Euler conversions (~1e-9 m, ~1e-15 rad); measured: see the README.
+    // Euler conversions (~1e-9 m, ~1e-15 rad); measured: see docs/INTEROP.md.
     const double bound[3] = {1e-7, 1e-9, 1e-10};  // m, m/s, rad (measured 4e-9, 9e-12, 1e-12)
     for (int g = 0; g < 3; ++g) {
       const int tg = ctx.layout.group_index(r.layout.groups[static_cast<std::size_t>(g)].name);

@@ -1,4 +1,4 @@
-// The model lint (app/lint.hpp): a matched filter has nothing to report; the
+// The model lint (config/lint.hpp): a matched filter has nothing to report; the
 // default scenario's 15-state filter on the tactical preset reports exactly
 // the terms it does not model; a belief below the truth is named with its key.
 #include <gtest/gtest.h>

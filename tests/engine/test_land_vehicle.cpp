@@ -81,8 +81,8 @@ TEST(LandVehicle, ZuptAtRestTiltSigmaTendsToAccelBiasOverG) {
 // has no information at all) and within 3% below it (the gyrocompassing
 // information, ~(s0 w_N / sigma_bg,E)^2 ~ 1% of the variance, and its
 // growth with t). With a prior above the limit the filter's heading sigma
-// falls below it while the Monte-Carlo RMS does not: README "Land-vehicle
-// aiding", seen and left alone.
+// falls below it while the Monte-Carlo RMS does not: docs/LAND_VEHICLE.md,
+// seen and left alone.
 TEST(LandVehicle, ZuptAtRestLeavesHeadingUnobservable) {
   const double d2r = M_PI / 180.0;
   const double s_bg = 1.0 * d2r / 3600.0, arw = 0.05 * d2r / 60.0;

@@ -8,7 +8,7 @@
 #          term   SIGTERM to every rank        } no temporary file; the stop latency, bounded
 #          hang   rank 1 stops responding: declared lost within --rank-timeout, exit 3, trials kept
 #          sweep_covariance  a 12-point covariance sweep over 2 and 3 ranks equals one process
-#          sweep_resume  the README's Slurm script: SIGTERM keeps finished points, run again on 3 ranks it completes
+#          sweep_resume  the Slurm script of docs/CLUSTER.md: SIGTERM keeps finished points, run again on 3 ranks it completes
 #          bad    bad input under mpirun: exit 2 and one error line (not one per rank)
 #   REFERENCE_NAVMC: the single-process binary (default: NAVMC itself, run without mpirun)
 # "Identical" is compare_h5.py: every dataset and attribute bit for bit, except
@@ -104,7 +104,7 @@ kill | interrupt | term)
   # (Ctrl-C), which stops the job the same way; term: SIGTERM to every rank at
   # once, as Slurm does at a time limit or scancel. Open MPI waits
   # odls_base_sigkill_timeout between its signals (default 1 s); 10 s here, as
-  # the README advises, so that the bound holds on a loaded machine.
+  # docs/CLUSTER.md advises, so that the bound holds on a loaded machine.
   # (term: the ranks get SIGTERM themselves; Open MPI's delays only hold up
   # mpirun's exit afterwards, so its default is kept.)
   export OMPI_MCA_odls_base_sigkill_timeout=10
@@ -197,7 +197,7 @@ sweep_covariance)
   done
   ;;
 sweep_resume)
-  # The Slurm batch script of the README (docs/slurm/navmc-sweep.sbatch), run
+  # The Slurm batch script of docs/CLUSTER.md (docs/slurm/navmc-sweep.sbatch), run
   # as Slurm would run it: a covariance sweep on 2 ranks gets SIGTERM on every
   # rank (a time limit) and keeps its finished points; the same script again,
   # on 3 ranks, resumes and completes it, equal to one process.

@@ -176,7 +176,7 @@ std::vector<std::string> statistics_datasets(const h5::Group& root) {
 
 // The stop latency a test asserts [s]. Wide: it must hold under ASan + UBSan
 // on a machine busy with other work (1.87 s was measured so, against about
-// 0.05 s in the Release build on an idle machine: README "Reliability").
+// 0.05 s in the Release build on an idle machine: docs/TESTING.md).
 // A stop that hangs (the bug this guards against) takes forever, not 10 s.
 constexpr double kStopLatencyBound = 10.0;
 

@@ -25,7 +25,7 @@ gnss:
   outages:
     - {start: 250 s, duration: 60 s}
 vehicle:
-  mounting: {sigma: [0 deg, 0.5 deg, 0.5 deg]}   # roll: not estimated (unobservable), so none here (README)
+  mounting: {sigma: [0 deg, 0.5 deg, 0.5 deg]}   # roll: not estimated (unobservable), so none here (docs/LAND_VEHICLE.md)
   constraint_noise: {lateral: 0.05 m/s, vertical: 0.03 m/s}
   stationary_noise: {velocity: 0.005 m/s, angular_rate: 0.001 deg/s}
   odometer:
@@ -33,6 +33,6 @@ vehicle:
     lever_arm: [-1.4 m, 0.75 m, 0.4 m]
     scale_factor: {sigma: 0.3 %}
     noise: 0.02 m/s
-    quantization: 0.001 m   # 1 mm pulses (1 cm at 10 Hz: measured underconfident, README)
+    quantization: 0.001 m   # 1 mm pulses (1 cm at 10 Hz: measured underconfident, docs/LAND_VEHICLE.md)
 filter:
   aiding: {odometer: true, nonholonomic: true, zero_velocity: true, zero_angular_rate: true, rate: 10 Hz}
