@@ -15,6 +15,7 @@
 
 #include "engine/ensemble.hpp"
 #include "engine/trial.hpp"
+#include "engine/truth_cache.hpp"
 #include "mpi/process.hpp"
 #include "mpi/record_codec.hpp"
 #include "mpi/transport.hpp"
@@ -78,8 +79,7 @@ void send_partial(std::int64_t job, std::int64_t b0, std::int64_t n, const std::
 
 // Runs the trials rank 0 assigns for one job until it says there are no more
 // (or stops the job: the finished trials of the current block go back first).
-void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>& truth, std::string& truth_of,
-               std::int64_t& job) {
+void serve_job(const std::vector<std::byte>& job_msg, engine::TruthCache& truths, std::int64_t& job) {
   In in(job_msg);
   job = in.i64();
   const std::int64_t first = in.i64();
@@ -99,12 +99,7 @@ void serve_job(const std::vector<std::byte>& job_msg, std::optional<sim::Truth>&
   if (s.resolved_yaml != yaml)
     throw std::runtime_error("the scenario of rank 0 resolves differently here (another navmc version, or different "
                              "preset files at " + source + "?)");
-  const std::string key = engine::truth_key(s);
-  if (!truth || key != truth_of) {
-    truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
-    truth_of = key;
-  }
-  const TrialContext ctx(s, *truth);
+  const TrialContext ctx(s, truths.truth_for(s));
   const analysis::EnsembleLayout& layout = ctx.layout;
   const std::size_t rb = record_bytes(layout);
   const int threads = engine::resolve_threads(threads_asked);
@@ -202,8 +197,7 @@ int await_quit() {
 }  // namespace
 
 int serve() {
-  std::optional<sim::Truth> truth;
-  std::string truth_of;
+  engine::TruthCache truths;  // the truth of the last job, for the next with the same trajectory
   std::vector<std::byte> msg;
   for (;;) {
     Envelope from;
@@ -215,7 +209,7 @@ int serve() {
     if (from.tag != kJob && from.tag != kTask) continue;  // a kStop after the work it meant was sent
     std::int64_t job = -1;
     try {
-      if (from.tag == kJob) serve_job(msg, truth, truth_of, job);
+      if (from.tag == kJob) serve_job(msg, truths, job);
       else serve_task(msg, job);
     } catch (const WorkerStopped&) {
       return await_quit();
