@@ -40,6 +40,7 @@ if(NAVMC_SANITIZE)
   endif()
 endif()
 
+include(cmake/Precompiled.cmake)  # NAVMC_PCH, navmc_precompile()
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/navmc/version.hpp @ONLY)
 
 include(GNUInstallDirs)  # install destinations, used by nav/ and analysis/
@@ -82,3 +83,7 @@ endif()
 if(NAVMC_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# Precompiled headers for every target (tests/CMakeLists.txt does its own,
+# where GoogleTest is found).
+navmc_precompile(nav analysis sim engine config study mpi app)

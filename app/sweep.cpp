@@ -2,6 +2,7 @@
 #include "app/sweep.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/commands.hpp"
@@ -92,8 +93,10 @@ int cmd_sweep(const SweepCommand& c) {
   hooks.tasks = task_scheduler();
   hooks.stop = &stop_flag();
   hooks.observer = &printer;
+  SweepOptions options = c;
+  if (const char* v = std::getenv("NAVMC_TEST_HOLD_AFTER_POINTS")) options.hold_after_points = std::atol(v);  // tests/mpi
   try {
-    return report(run_sweep(c, hooks));
+    return report(run_sweep(options, hooks));
   } catch (const ConfigError& e) {
     error_line(e.what());
     return kExitBadInput;

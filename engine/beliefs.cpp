@@ -98,9 +98,8 @@ FilterBeliefs make_beliefs(const Scenario& s) {
   }
   // The gate's dof is that of the innovation it tests.
   b.config.gate_threshold = f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, b.measurement_dim) : 0.0;
-  for (int m = 1; m <= 3; ++m)  // the land-vehicle aids: odometer 1, NHC 2, ZUPT / ZARU 3
-    b.config.aiding_gate_threshold[static_cast<std::size_t>(m)] =
-        f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, m) : 0.0;
+  // The land-vehicle aids update and gate row by row: 1 dof.
+  b.config.aiding_gate_threshold = f.gate_probability > 0.0 ? analysis::chi2_quantile(f.gate_probability, 1) : 0.0;
 
   // Land vehicle (filter.model.vehicle): the filter knows neither the
   // mounting nor the odometer scale factor (nominal 0, like every drawn

@@ -1,8 +1,11 @@
 #include "engine/trial.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include "engine/capacity.hpp"
 #include "engine/error_groups.hpp"
@@ -15,6 +18,17 @@ namespace detail {
 template <int N>
 void run_trial_n(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec,
                  const std::atomic<bool>* stop);
+
+bool psd_within_rounding(const double* P, int n) {
+  // Storage of the largest capacity, sized at run time: no heap allocation,
+  // and one instantiation of the eigensolver instead of one per capacity
+  // (4.8 s of compile time each at -O3, measured 2026-12-22).
+  using Bounded = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, nav::kMaxStateCapacity, nav::kMaxStateCapacity>;
+  const Bounded A = Eigen::Map<const Eigen::MatrixXd>(P, n, n);
+  const Eigen::SelfAdjointEigenSolver<Bounded> es(A, Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success) return false;
+  return es.eigenvalues()(0) >= -1e-9 * std::abs(es.eigenvalues()(n - 1));
+}
 }  // namespace detail
 
 nav::NavState draw_initial_ins(const InitialErrorSpec& ie, const nav::NavState& truth0, const Eigen::Matrix3d& C_e_n0,

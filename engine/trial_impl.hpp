@@ -18,8 +18,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
 #include "analysis/metrics/chi_square.hpp"
 #include "engine/error_groups.hpp"
 #include "engine/gnss_update.hpp"
@@ -41,6 +39,12 @@ namespace navmc::engine::detail {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+
+// P (n x n, column-major) positive semi-definite within rounding: its smallest
+// eigenvalue above -1e-9 of its largest (engine/trial.cpp: one eigensolver,
+// of a matrix of the largest capacity, for every capacity; only reached when
+// the Cholesky factorization fails, so off the step loop's fast path).
+bool psd_within_rounding(const double* P, int n);
 
 // Numerical health of a trial's filter (issue 8): state and covariance finite,
 // P symmetric, and P positive semi-definite within rounding (its smallest
@@ -67,9 +71,7 @@ bool filter_healthy(const nav::InsGnssFilter<N>& f, Eigen::Matrix<double, N, N>*
     if (have_L) *have_L = true;
     return true;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(P, Eigen::EigenvaluesOnly);
-  if (es.info() != Eigen::Success) return false;
-  return es.eigenvalues()(0) >= -1e-9 * std::abs(es.eigenvalues()(N - 1));
+  return psd_within_rounding(P.data(), N);
 }
 
 // A statistics epoch the ensemble can absorb: every error and its square (the

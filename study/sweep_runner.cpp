@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
+#include <thread>
 
 #include "analysis/io/h5.hpp"
 #include "analysis/io/rewrite.hpp"
@@ -270,6 +271,7 @@ class Runner {
     return (hooks_.stop && hooks_.stop->load()) || (c.stop_after_points >= 0 && finished_now_ >= c.stop_after_points);
   }
   void mark_finished(std::size_t p, double seconds);
+  bool hold() const;
   void insert_point(std::size_t p, const std::string& image);
   bool run_here(std::size_t p);
   void run_spread(const engine::TaskScheduler& tasks, const std::vector<std::size_t>& todo);
@@ -332,6 +334,14 @@ void Runner::mark_finished(std::size_t p, double seconds) {
   hooks_.observer->point_finished(r);
 }
 
+// The hold_after_points test hook: true when the points are to stop here, after
+// the stop flag came (it waits for it).
+bool Runner::hold() const {
+  if (c.hold_after_points < 0 || finished_now_ < c.hold_after_points || hooks_.stop == nullptr) return false;
+  while (!hooks_.stop->load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return true;
+}
+
 // Copies the point group of a task's result into the partial file.
 void Runner::insert_point(std::size_t p, const std::string& image) {
   h5::rewrite_file(P.partial, P.partial, [&](h5::Group& root) {
@@ -375,7 +385,7 @@ void Runner::run_spread(const engine::TaskScheduler& tasks, const std::vector<st
       [&](std::size_t i, std::string&& bytes) {
         insert_point(todo[i], bytes);
         mark_finished(todo[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        return !(c.stop_after_points >= 0 && finished_now_ >= c.stop_after_points);
+        return !(c.stop_after_points >= 0 && finished_now_ >= c.stop_after_points) && !hold();
       },
       hooks_.stop);
 }
@@ -448,7 +458,7 @@ SweepOutcome Runner::run() {
   }
   for (std::size_t p = 0; p < n_ && spread == nullptr; ++p) {
     if (done_[p]) continue;
-    if (stop_requested()) return interrupted(p, false);
+    if (stop_requested() || hold()) return interrupted(p, false);
     try {
       if (!run_here(p)) return interrupted(p, true);  // the copy is discarded
     } catch (const PointFailed& e) {

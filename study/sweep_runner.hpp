@@ -61,6 +61,11 @@ struct SweepOptions {
   /// Test hook: after this many points finished in this invocation (and with points
   /// left), behave as if the stop flag were set (the finished points kept). -1: off.
   std::int64_t stop_after_points = -1;
+  /// Test hook (tests/mpi sweep_resume; `navmc sweep` reads it from the environment
+  /// variable NAVMC_TEST_HOLD_AFTER_POINTS): once this many points finished in this
+  /// invocation, hand out no more and wait for the stop flag, so that a signal finds
+  /// exactly these points done and the sweep cannot finish first. -1: off.
+  std::int64_t hold_after_points = -1;
 };
 
 /// The sweep as it starts.

@@ -15,6 +15,13 @@ function(navmc_test name)
   # is checks, and at -O1 they compile 18% faster (measured 2026-12-22, the
   # 2-core VM: 378 s -> 309 s of compile time for the test objects).
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # GCC 12 reports -Warray-bounds and -Wstringop-overflow inside libstdc++'s
+  # std::string (char_traits.h, its known false positives) when the standard
+  # headers come from the precompiled header, which loses their system-header
+  # status; without it the same units compile silently.
+  if(NAVMC_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${name} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+  endif()
   target_compile_definitions(${name} PRIVATE
     NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NAVMC_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data/reference")
@@ -137,3 +144,6 @@ add_test(NAME docs_links_detects_broken
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
           --root ${CMAKE_CURRENT_SOURCE_DIR}/docs/fixtures/broken --expect-fail)
 set_tests_properties(docs_links docs_links_detects_broken PROPERTIES TIMEOUT 60)
+
+# Precompiled headers (cmake/Precompiled.cmake): the GoogleTest suites share one.
+navmc_precompile(${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,9 @@
 NAVMC_LAUNCHER=""
 if command -v ccache >/dev/null 2>&1 && [ -z "${NAVMC_NO_CCACHE:-}" ]; then
   CCACHE_BASEDIR="$(pwd)"
-  export CCACHE_BASEDIR
+  # The precompiled headers (cmake/Precompiled.cmake): ccache caches the units
+  # that use them only with this sloppiness (ccache manual, "Precompiled headers").
+  CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
+  export CCACHE_BASEDIR CCACHE_SLOPPINESS
   NAVMC_LAUNCHER="-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
 fi

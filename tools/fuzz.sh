@@ -24,7 +24,7 @@ if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ] && [ -x /usr/lib/llvm-14/bin/llvm-symboliz
 fi
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DNAVMC_FUZZ=ON -DNAVMC_SANITIZE=ON -DNAVMC_BUILD_TESTS=OFF >/dev/null
+  -DNAVMC_FUZZ=ON -DNAVMC_SANITIZE=ON -DNAVMC_BUILD_TESTS=OFF -DNAVMC_PCH=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)" --target fuzz_scenario
 mkdir -p "$BUILD_DIR/corpus" "$BUILD_DIR/artifacts"
 SEEDS="$BUILD_DIR/seeds"

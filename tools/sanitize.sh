@@ -23,8 +23,12 @@ EXCLUDE="${SANITIZE_EXCLUDE:-}"
 # the 48-state units: filter 99 s -> 33 s, trial 74 s -> 35 s); -g1 keeps the
 # line tables the sanitizers' stack traces need. -O1 is the optimization
 # level the AddressSanitizer documentation recommends for reasonable speed.
+# NAVMC_NO_DISPATCH: the kernels in their baseline build only. Their AVX2
+# builds are the same source (nav/core/cpu.hpp), so what the sanitizers check
+# in them they check in the baseline build; the Release stage checks that the
+# two give the same bits (Engine.SimdPathDoesNotChangeABit, skipped here).
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAVMC_SANITIZE=ON \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" >/dev/null
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG -DNAVMC_NO_DISPATCH" >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:halt_on_error=1:strict_string_checks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"

@@ -90,11 +90,9 @@ struct FilterConfig : FilterOptions {
   ImuNoiseModel imu;            // noise and sensor-error dynamics the filter believes
   Vector3d lever_arm_b = Vector3d::Zero();  // l_ba_b, IMU to GNSS antenna in body axes [m]
   double gate_threshold = 0.0;  // NIS threshold, 0 = off; the caller computes it from a chi-square quantile [-]
-  // NIS thresholds of the land-vehicle aids by measurement dimension (0 =
-  // off) [-]. The aids update row by row (R diagonal), so each row is gated
-  // with aiding_gate_threshold[1]; [2] and [3] are the thresholds of the
-  // whole NHC / ZUPT / ZARU, for callers that test the summed NIS.
-  std::array<double, 4> aiding_gate_threshold{};
+  // NIS threshold of one row of a land-vehicle aid (0 = off) [-]: the aids
+  // update row by row (R diagonal), so each row is gated alone, chi-square with 1 dof.
+  double aiding_gate_threshold = 0.0;
   // Tight coupling: the receiver clock model (Groves 14.2.7) and its initial estimate.
   double clock_phase_psd = 0.0;      // S_cphi, white noise on the offset [m^2/s]
   double clock_frequency_psd = 0.0;  // S_cf, white noise on the drift [m^2/s^3]

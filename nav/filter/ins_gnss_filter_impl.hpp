@@ -197,8 +197,9 @@ UpdateResult InsGnssFilter<N>::apply_update(const Eigen::Matrix<double, M, 1>& z
 // (scalar_joseph_update) instead of the O(N^3) dense Joseph form (README
 // "Land-vehicle aiding" has the cost per trial-epoch). Each row has its own
 // gate (chi-square with 1 dof); the result is accepted when any row is, with
-// the NIS summed over the rows (chi-square with M dof for a consistent
-// filter), and closed loop feeds back once, after the last row.
+// the NIS summed over every row, accepted or not (chi-square with M dof for a
+// consistent filter; leaving the rejected rows out would truncate it), and
+// closed loop feeds back once, after the last row.
 template <int N>
 template <int M>
 UpdateResult InsGnssFilter<N>::update_rows(const LinearMeasurement<M, N>& m) {
@@ -208,7 +209,7 @@ UpdateResult InsGnssFilter<N>::update_rows(const LinearMeasurement<M, N>& m) {
   for (int i = 0; i < M; ++i) {
     const UpdateResult r =
         apply_update<1>(Eigen::Matrix<double, 1, 1>(m.z(i)), Eigen::Matrix<double, 1, N>(m.H.row(i)),
-                        Eigen::Matrix<double, 1, 1>(m.R(i, i)), false, config_.aiding_gate_threshold[1]);
+                        Eigen::Matrix<double, 1, 1>(m.R(i, i)), false, config_.aiding_gate_threshold);
     out.nis += r.nis;
     out.innovation(i) = r.innovation(0);
     out.S(i, i) = r.S(0, 0);
@@ -317,7 +318,7 @@ typename InsGnssFilter<N>::RangingUpdate InsGnssFilter<N>::update_ranging(const 
     for (const LinearMeasurement<1, N>& mi : m) {
       const UpdateResult r = apply_update<1>(mi.z, mi.H, mi.R, false);
       ++out.measurements;
-      out.nis += r.nis;
+      out.nis += r.nis;  // every row's, accepted or not, as update_rows: chi-square with `measurements` dof
       if (r.accepted) {
         ++out.accepted;
         any = true;

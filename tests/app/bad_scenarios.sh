@@ -14,6 +14,10 @@ for f in "$DIR"/*.yaml; do
   count=$((count + 1))
   name="$(basename "$f" .yaml)"
   expect="$(sed -n 's/^# expect: //p' "$f" | head -n 1)"
+  # An empty pattern would match every message (issue 38): a file must say what it expects.
+  if [ -z "$expect" ]; then
+    echo "FAIL $name: no '# expect: ' line (or an empty one) in $f"; fail=1; continue
+  fi
   out="$WORK/$name.h5"
   timeout 20 "$NAVMC" run "$f" -o "$out" --quiet >"$WORK/stdout" 2>"$WORK/stderr"
   rc=$?

@@ -200,7 +200,10 @@ sweep_resume)
   # The Slurm batch script of docs/CLUSTER.md (docs/slurm/navmc-sweep.sbatch), run
   # as Slurm would run it: a covariance sweep on 2 ranks gets SIGTERM on every
   # rank (a time limit) and keeps its finished points; the same script again,
-  # on 3 ranks, resumes and completes it, equal to one process.
+  # on 3 ranks, resumes and completes it, equal to one process. The test hook
+  # NAVMC_TEST_HOLD_AFTER_POINTS=2 makes rank 0 hand out nothing after two
+  # points until the signal, so the sweep cannot finish between the poll and
+  # the SIGTERM (issue 38: it did, once all 12 points were quicker than a poll).
   S="$HERE/sweep_covariance.yaml"
   SET="duration=30 min"
   SCRIPT="$HERE/../../docs/slurm/navmc-sweep.sbatch"
@@ -209,7 +212,8 @@ sweep_resume)
   OUT="$WORK/out/sweep.h5"
   # The ranks get SIGTERM themselves (as from Slurm): Open MPI's delays would
   # only hold up mpirun's exit afterwards, so its default 1 s is used here.
-  MPIRUN="$MPIRUN -np 2" NAVMC="$NAVMC" SLURM_CPUS_PER_TASK=1 OMPI_MCA_odls_base_sigkill_timeout=1 \
+  NAVMC_TEST_HOLD_AFTER_POINTS=2 MPIRUN="$MPIRUN -np 2 -x NAVMC_TEST_HOLD_AFTER_POINTS" NAVMC="$NAVMC" \
+    SLURM_CPUS_PER_TASK=1 OMPI_MCA_odls_base_sigkill_timeout=1 \
     timeout 120 sh "$SCRIPT" "$S" "$OUT" --set "$SET" \
     >"$WORK/stdout" 2>"$WORK/stderr" &
   JOB=$!
@@ -217,9 +221,12 @@ sweep_resume)
   while [ "$(points_in "$OUT.partial")" -lt 2 ]; do
     i=$((i + 1))
     [ $i -lt 600 ] || { kill "$JOB" 2>/dev/null; fail "no points after 60 s"; }
+    kill -0 "$JOB" 2>/dev/null || { cat "$WORK/stderr" >&2; fail "the sweep ended before two points were kept"; }
     sleep 0.1
   done
-  kill -TERM "$(rank_pid 0)" "$(rank_pid 1)"
+  r0="$(rank_pid 0)"; r1="$(rank_pid 1)"
+  [ -n "$r0" ] && [ -n "$r1" ] || { kill "$JOB" 2>/dev/null; fail "ranks not found (rank 0: '${r0}', rank 1: '${r1}')"; }
+  kill -TERM "$r0" "$r1"
   rc=0
   wait "$JOB" || rc=$?
   cat "$WORK/stderr" >&2

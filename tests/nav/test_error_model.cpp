@@ -2,7 +2,6 @@
 // noise densities and the discretizations (seed (16), (27)-(29)).
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cstdio>
 
 #include <algorithm>
@@ -19,6 +18,7 @@
 #include "nav/ins/error_model.hpp"
 #include "nav/ins/error_state.hpp"
 #include "nav/ins/mechanization.hpp"
+#include "support/eigenvalues.hpp"
 #include "support/numerical_jacobian.hpp"
 #include "support/state_blocks.hpp"
 
@@ -298,8 +298,11 @@ void expect_fits_a_capacity(const StateLayout& L) {
   EXPECT_NE(std::find(std::begin(kStateCapacities), std::end(kStateCapacities), c), std::end(kStateCapacities));
   EXPECT_NO_THROW(require_fits(L, c, "test"));
   // ... and no smaller capacity takes it.
-  for (const int smaller : kStateCapacities)
-    if (smaller < c) EXPECT_THROW(require_fits(L, smaller, "test"), std::invalid_argument) << L.size;
+  for (const int smaller : kStateCapacities) {
+    if (smaller < c) {
+      EXPECT_THROW(require_fits(L, smaller, "test"), std::invalid_argument) << L.size;
+    }
+  }
 }
 
 TEST(StateLayout, EveryLayoutFitsACapacity) {
@@ -660,8 +663,8 @@ TEST(Discretization, FifteenStateMethodsAgreeAtImuRate) {
   EXPECT_LT((tr.Q - vl.Q).norm(), 2.0 * Fdt * Fdt * (Qc * dt).norm());
   for (const SquareMatrix<15>* Q : {&vl.Q, &fo.Q, &tr.Q}) {
     EXPECT_LT((*Q - Q->transpose()).cwiseAbs().maxCoeff(), 1e-14 * Q->cwiseAbs().maxCoeff());
-    const Eigen::SelfAdjointEigenSolver<SquareMatrix<15>> es(*Q);
-    EXPECT_GT(es.eigenvalues().minCoeff(), -1e-12 * es.eigenvalues().maxCoeff());
+    const Eigen::VectorXd eig = test::symmetric_eigenvalues(*Q);
+    EXPECT_GT(eig.minCoeff(), -1e-12 * eig.maxCoeff());
   }
 }
 

@@ -749,8 +749,9 @@ TEST(InsGnssFilter, NoHeapAllocationInPropagateAndUpdate) {
 #endif
 }
 
-// Not an assertion: the cost per IMU epoch for the record (Release build).
-TEST(InsGnssFilter, TimingPerEpochReport) {
+// Not an assertion, so not run in CI (DISABLED_; navmc bench is the measurement):
+// the cost per IMU epoch for the record. Run it with --gtest_also_run_disabled_tests.
+TEST(InsGnssFilter, DISABLED_TimingPerEpochReport) {
   const Stationary s = stationary(0.01);
   for (const int k : {1, 10}) {
     FilterSetup fs = bias_setup(Architecture::closed_loop);

@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
 #include "nav/filter/kalman.hpp"
 #include "nav/ins/error_model.hpp"
+#include "support/eigenvalues.hpp"
 
 namespace navmc::nav {
 namespace {
@@ -175,8 +175,8 @@ TEST(Kalman, JosephKeepsCovariancePositiveDefiniteWithIllConditionedR) {
   U << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
   const Eigen::Matrix2d R = U * Eigen::Vector2d(1.0, 1e-12).asDiagonal() * U.transpose();
   {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(R);
-    EXPECT_NEAR(es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff(), 1e12, 1e8);
+    const Eigen::VectorXd eig = test::symmetric_eigenvalues(R);
+    EXPECT_NEAR(eig.maxCoeff() / eig.minCoeff(), 1e12, 1e8);
   }
   Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
   SquareMatrix<N> P = SquareMatrix<N>::Identity();
@@ -190,8 +190,7 @@ TEST(Kalman, JosephKeepsCovariancePositiveDefiniteWithIllConditionedR) {
     if (!(P == P.transpose())) ++not_symmetric;
     if (Eigen::LLT<SquareMatrix<N>>(P).info() != Eigen::Success) ++not_pd;
     if (k % 100000 == 0) {
-      const Eigen::SelfAdjointEigenSolver<SquareMatrix<N>> es(P);
-      min_eig = std::min(min_eig, es.eigenvalues().minCoeff());
+      min_eig = std::min(min_eig, test::symmetric_eigenvalues(P).minCoeff());
     }
   }
   EXPECT_EQ(rejected, 0);
@@ -258,8 +257,7 @@ TEST(Kalman, SchmidtConsiderUpdateEqualsFullFilterWithConsideredGainRowsZeroed) 
   EXPECT_LT((P.topLeftCorner<E, E>() - Pee_full).cwiseAbs().maxCoeff(), 1e-9 * Pee_full.cwiseAbs().maxCoeff());
   const Eigen::Matrix<double, N - E, N - E> D = P.bottomRightCorner<N - E, N - E>() - P_full.bottomRightCorner<N - E, N - E>();
   EXPECT_GT(D.trace(), 0.0);
-  using Dsolver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N - E, N - E>>;
-  EXPECT_GE(Dsolver(D).eigenvalues().minCoeff(), -1e-9 * D.norm());
+  EXPECT_GE(test::symmetric_eigenvalues(D).minCoeff(), -1e-9 * D.norm());
 }
 
 }  // namespace

@@ -501,7 +501,8 @@ TEST(ImuAllocation, MeasureNeverAllocates) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
-TEST(ImuSpeed, Report) {
+// Not an assertion, so not run in CI (DISABLED_; run with --gtest_also_run_disabled_tests).
+TEST(ImuSpeed, DISABLED_Report) {
   ImuSensor imu = make_imu_sensor(full_spec(), 1, 2);
   const ImuIncrement t = moving_truth();
   const int n = 2000000;

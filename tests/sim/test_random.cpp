@@ -246,7 +246,8 @@ TEST(Rng, StreamsAreUncorrelated) {
   EXPECT_NEAR(s / n, 0.0, bound);
 }
 
-TEST(Rng, SpeedReport) {
+// Not an assertion, so not run in CI (DISABLED_; run with --gtest_also_run_disabled_tests).
+TEST(Rng, DISABLED_SpeedReport) {
   Rng r(1, 0, stream::user);
   const int n = 20000000;
   std::vector<double> buf(1000);
