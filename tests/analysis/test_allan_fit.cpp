@@ -220,7 +220,7 @@ TEST(AllanFitExact, RecoversEveryTermAndTheCommonCorrelationTime) {
     EXPECT_NEAR(rel(x.terms.random_walk, axes[a].random_walk), 0.0, 1e-4 * (axes[a].random_walk == 0 ? 1e-6 : 1)) << a;
     EXPECT_NEAR(rel(x.terms.quantization, axes[a].quantization), 0.0, 1e-4 * (axes[a].quantization == 0 ? 1e-6 : 1)) << a;
     EXPECT_NEAR(rel(x.ramp, ramp[a]), 0.0, 1e-4 * (ramp[a] == 0 ? 1e-10 : 1)) << a;
-    // IEEE B: the Gauss-Markov ADEV peak 0.61736 sigma (CHECK_VALUES.md) over sqrt(2 ln 2 / pi)
+    // IEEE B: the Gauss-Markov ADEV peak 0.61736 sigma (docs/CHECK_VALUES.md) over sqrt(2 ln 2 / pi)
     EXPECT_NEAR(x.bias_instability / (0.61736 * axes[a].gm_sigma / std::sqrt(2.0 * std::numbers::ln2 / std::numbers::pi)),
                 1.0, 1e-5);
     EXPECT_EQ(x.taus_inside, x.taus_used);

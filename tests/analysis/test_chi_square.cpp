@@ -20,7 +20,7 @@ using navmc::analysis::gamma_q;
 using navmc::analysis::Interval;
 using navmc::analysis::normal_quantile;
 
-// CHECK_VALUES.md "Consistency bounds", tabulated to 4 significant digits. The
+// docs/CHECK_VALUES.md "Consistency bounds", tabulated to 4 significant digits. The
 // tolerance is one unit of the last tabulated digit: the table's 3.219 (N = 500) is
 // 3.21847 rounded twice (3.21847 -> 3.2185 -> 3.219); to 4 digits it is 3.218.
 TEST(ChiSquare, AneesIntervalsMatchCheckValues) {

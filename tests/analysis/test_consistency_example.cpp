@@ -114,7 +114,7 @@ TEST(ConsistencyExample, MatchedScalarFilterIsConsistent) {
   double P_final = 0.0;
   const ConsistencyCheck check = run_scalar(ScalarSetup{}, &P_final);
   // The filter itself: its Riccati recursion reaches the closed-form steady state,
-  // P+ = (-q + sqrt(q^2 + 4 q r)) / 2 = 0.6180339887 for q = r = 1 (CHECK_VALUES.md).
+  // P+ = (-q + sqrt(q^2 + 4 q r)) / 2 = 0.6180339887 for q = r = 1 (docs/CHECK_VALUES.md).
   EXPECT_NEAR(P_final, 0.6180339887, 1e-9);
 
   const Verdict v = check.verdict();  // NEES and NIS together
@@ -224,7 +224,7 @@ TEST(ConsistencyExample, MatchedPositionVelocityFilterIsConsistent) {
 }
 
 TEST(ConsistencyExample, PositionVelocityRiccatiMatchesClosedForm) {
-  // CHECK_VALUES.md: q_c = 0.01, r = 1, dt = 1, exact Q: steady P- = [[0.56394583,
+  // docs/CHECK_VALUES.md: q_c = 0.01, r = 1, dt = 1, exact Q: steady P- = [[0.56394583,
   // 0.12505782], [., 0.05009481]]. Checks the toy filter, not the consistency code.
   PvSetup s;
   s.q_c = s.q_c_f = 0.01;

@@ -43,7 +43,7 @@ EngineRun run(const std::string& file, const std::vector<std::string>& set = {},
 }
 
 // Schuler frequency at 45 deg: w_s = sqrt(g / R) with the local gravity and
-// the geometric-mean radius of curvature (CHECK_VALUES.md: 84.4 min period).
+// the geometric-mean radius of curvature (docs/CHECK_VALUES.md: 84.4 min period).
 double schuler_omega() {
   const double L = 45 * nav::units::deg;
   const double g = nav::gravity_ecef(nav::geodetic_to_ecef({L, 0, 0})).norm();
@@ -68,7 +68,7 @@ TEST(Engine, SchulerResponseToAccelerometerBias) {
     worst = std::max(worst, std::abs(mean(static_cast<Eigen::Index>(k), 0) - expected));
   }
   EXPECT_LT(worst, 0.02 * peak) << "peak " << peak << " m";
-  // 10 min: 168.5 m (CHECK_VALUES.md)
+  // 10 min: 168.5 m (docs/CHECK_VALUES.md)
   EXPECT_NEAR(mean(60, 0), 168.5, 0.02 * 168.5);
 }
 
@@ -91,7 +91,7 @@ TEST(Engine, SchulerResponseToGyroBias) {
     worst = std::max(worst, std::abs(mean(static_cast<Eigen::Index>(k), 0) - expected));
   }
   EXPECT_LT(worst, 0.02 * peak) << "peak " << peak << " m";
-  EXPECT_NEAR(std::abs(mean(60, 0)), 16.65, 0.02 * 16.65);  // CHECK_VALUES.md, 10 min
+  EXPECT_NEAR(std::abs(mean(60, 0)), 16.65, 0.02 * 16.65);  // docs/CHECK_VALUES.md, 10 min
 }
 
 TEST(Engine, MatchedFilterIsConsistent) {

@@ -1,4 +1,4 @@
-// WGS-84 geometry and gravity against published values (CHECK_VALUES.md) and
+// WGS-84 geometry and gravity against published values (docs/CHECK_VALUES.md) and
 // an independent finite-difference gradient of the gravity potential.
 #include <gtest/gtest.h>
 
@@ -29,7 +29,7 @@ TEST(Earth, GeodeticEcefRoundTrip) {
 }
 
 TEST(Earth, EcefOfKnownPoints) {
-  // CHECK_VALUES.md gravity table, position column
+  // docs/CHECK_VALUES.md gravity table, position column
   EXPECT_LT((geodetic_to_ecef({45 * deg, 0, 0}) - Vector3d(4517590.8788, 0, 4487348.4089)).norm(), 1e-3);
   EXPECT_LT((geodetic_to_ecef({90 * deg, 0, 0}) - Vector3d(0, 0, 6356752.3142)).norm(), 1e-3);
   EXPECT_LT((geodetic_to_ecef({-30 * deg, 30 * deg, 500}) - Vector3d(4787985.6883, 2764344.8260, -3170623.7354)).norm(),
@@ -106,7 +106,7 @@ TEST(Earth, GravityIsGradientOfPotential) {
 }
 
 TEST(Earth, GravityGradientAt45Degrees) {
-  // CHECK_VALUES.md: exact gradient in NED at 45 deg about diag(-1.5401e-6, -1.5349e-6, +3.0856e-6).
+  // docs/CHECK_VALUES.md: exact gradient in NED at 45 deg about diag(-1.5401e-6, -1.5349e-6, +3.0856e-6).
   const Matrix3d C = C_e_n(45 * deg, 0);
   const Matrix3d G_n = C * gravity_gradient_ecef(geodetic_to_ecef({45 * deg, 0, 0})) * C.transpose();
   EXPECT_NEAR(G_n(0, 0), -1.5401e-6, 2e-10);

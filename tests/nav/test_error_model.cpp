@@ -470,7 +470,7 @@ TEST(ErrorDynamics, AccumulatorOfConstantPointGivesPointF) {
   EXPECT_EQ(acc.steps(), 7);
 }
 
-// CHECK_VALUES.md: at 45 deg, h = 0, the radial gradient 2 g / r_eS = 3.0801e-6 s^-2 and
+// docs/CHECK_VALUES.md: at 45 deg, h = 0, the radial gradient 2 g / r_eS = 3.0801e-6 s^-2 and
 // the exact gradient in NED is about diag(-1.5401e-6, -1.5349e-6, +3.0856e-6) s^-2.
 TEST(GravityGradient, RadialAndFullModelsMatchCheckValues) {
   const double L = 45.0 * deg;
@@ -551,7 +551,7 @@ TEST(Expm, MatchesClosedForms) {
   EXPECT_NEAR(ED(1, 1) / std::exp(3.0), 1.0, 1e-13);
 }
 
-// CHECK_VALUES.md, first-order Gauss-Markov, sigma = 1, T = 100 s, dt = 10 s:
+// docs/CHECK_VALUES.md, first-order Gauss-Markov, sigma = 1, T = 100 s, dt = 10 s:
 // Phi = exp(-0.1) = 0.9048374180, exact Q = 1 - exp(-0.2) = 0.1812692469,
 // first-order Q = 0.2 (steady variance 1.1033), trapezoid 0.1818730753 (1.0033).
 TEST(Discretization, GaussMarkovCheckValues) {
@@ -565,7 +565,7 @@ TEST(Discretization, GaussMarkovCheckValues) {
   const DiscreteModel<1> fo = discretize<1>(F, Qc, dt, Discretization::first_order);
   EXPECT_NEAR(fo.Phi(0, 0), 0.9, 1e-15);  // I + F dt
   EXPECT_NEAR(fo.Q(0, 0), 0.2, 1e-15);
-  // Seed (29) with the exact Phi reproduces the closed form of CHECK_VALUES.md.
+  // Seed (29) with the exact Phi reproduces the closed form of docs/CHECK_VALUES.md.
   const SquareMatrix<1> Qtr = trapezoidal_noise<1>(vl.Phi, Qc, dt);
   EXPECT_NEAR(Qtr(0, 0), 0.1818730753, 1e-10);
   // Steady variances Q / (1 - Phi^2) with the exact Phi.
@@ -610,7 +610,7 @@ TEST(Discretization, GaussMarkovErrorOrders) {
   }
 }
 
-// CHECK_VALUES.md, position-velocity with white acceleration PSD q: exact
+// docs/CHECK_VALUES.md, position-velocity with white acceleration PSD q: exact
 // Q = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]; seed (29) gives dt^3/2 in place of dt^3/3.
 TEST(Discretization, PositionVelocityQ) {
   const double q = 0.01;

@@ -1,4 +1,4 @@
-// Kalman core against closed forms (CHECK_VALUES.md "Kalman filter closed
+// Kalman core against closed forms (docs/CHECK_VALUES.md "Kalman filter closed
 // forms") and the Joseph form's numerical safety.
 #include <gtest/gtest.h>
 

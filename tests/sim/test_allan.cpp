@@ -1,11 +1,11 @@
 // Allan variance: the estimator against its definition, the theoretical
-// curves against IEEE 952 / CHECK_VALUES.md, and the simulated IMU against
+// curves against IEEE 952 / docs/CHECK_VALUES.md, and the simulated IMU against
 // the theory of each configured term (the acceptance tests).
 //
 // Tolerances come from the estimator's spread. For n samples and cluster size
 // m the overlapping ADEV has about edf equivalent degrees of freedom and a
 // relative standard deviation of about 1 / sqrt(2 edf) (Howe, Allan & Barnes
-// 1981): white rate noise edf ~ 3n / (2m) (CHECK_VALUES.md: 95% interval
+// 1981): white rate noise edf ~ 3n / (2m) (docs/CHECK_VALUES.md: 95% interval
 // [0.982, 1.019] at m = 100 for 1 h at 100 Hz), rate random walk edf ~ n / m.
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ using analysis::AllanTerms;
 // ---------------------------------------------------------------- theory
 
 TEST(AllanTheory, WhiteNoiseCheckValues) {
-  // CHECK_VALUES.md: ARW 0.01 deg/sqrt(h) gives 0.600 deg/h at 1 s, 0.190 at 10 s, 0.060 at 100 s.
+  // docs/CHECK_VALUES.md: ARW 0.01 deg/sqrt(h) gives 0.600 deg/h at 1 s, 0.190 at 10 s, 0.060 at 100 s.
   const AllanTerms t{.white = 0.01 * u::deg_per_sqrt_hour};
   EXPECT_NEAR(analysis::theoretical_adev(t, 1.0) / u::deg_per_hour, 0.600, 0.0005);
   EXPECT_NEAR(analysis::theoretical_adev(t, 10.0) / u::deg_per_hour, 0.190, 0.0005);
@@ -36,7 +36,7 @@ TEST(AllanTheory, WhiteNoiseCheckValues) {
 }
 
 TEST(AllanTheory, GaussMarkovPeak) {
-  // CHECK_VALUES.md: peak 0.61736 sigma_b at tau = 1.89262 T. Golden-section search.
+  // docs/CHECK_VALUES.md: peak 0.61736 sigma_b at tau = 1.89262 T. Golden-section search.
   const double T = 100.0;
   auto f = [&](double tau) { return std::sqrt(analysis::avar_gauss_markov(1.0, T, tau)); };
   double a = 50, b = 500;

@@ -424,7 +424,7 @@ TEST(ImuSpecCheck, RejectsInconsistentSpecs) {
 TEST(ImuAtRest, LevelImuSensesGravityAndEarthRate) {
   const double L = 45 * u::deg, dt = 0.01;
   const ImuIncrement t = level_at_rest_increment(L, 0.0, dt);
-  // |g| at 45 deg, h = 0 from CHECK_VALUES.md (J2 model + centrifugal): 9.80624568
+  // |g| at 45 deg, h = 0 from docs/CHECK_VALUES.md (J2 model + centrifugal): 9.80624568
   EXPECT_NEAR(t.dv_ib_b.norm() / dt, 9.80624568, 1e-7);
   EXPECT_LT(t.dv_ib_b.z(), 0.0);  // specific force points up: -z in NED
   EXPECT_NEAR(t.dtheta_ib_b.x() / dt, nav::wgs84::omega_ie * std::cos(L), 1e-18);

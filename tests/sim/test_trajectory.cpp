@@ -66,7 +66,7 @@ std::string error_of(const TrajectorySpec& spec, double duration = 100.0) {
 // ---------------------------------------------------------------- at rest
 
 TEST(TrajectoryPhysics, AtRestSensesMinusGravityAndEarthRate) {
-  // CHECK_VALUES.md: |g| = 9.80316076 m/s^2 at 45 deg N, 0 E, 1000 m.
+  // docs/CHECK_VALUES.md: |g| = 9.80316076 m/s^2 at 45 deg N, 0 E, 1000 m.
   TrajectorySpec spec;
   spec.start = {.latitude = 45 * deg, .longitude = 0.0, .height = 1000.0, .heading = 30 * deg, .pitch = 3 * deg,
                 .roll = -2 * deg};
@@ -106,7 +106,7 @@ TEST(TrajectoryPhysics, NoSegmentsIsABodyAtRestForTheWholeDuration) {
   }
   EXPECT_EQ(max_v, 0.0);
   EXPECT_EQ(max_dr, 0.0);
-  // CHECK_VALUES.md: |g| = 9.79173740 m/s^2 at (-30, 30, 500 m).
+  // docs/CHECK_VALUES.md: |g| = 9.79173740 m/s^2 at (-30, 30, 500 m).
   EXPECT_NEAR(t.f_ib_b.back().norm(), 9.79173740, 5e-9);
 }
 

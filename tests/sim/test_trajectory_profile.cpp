@@ -67,7 +67,7 @@ std::string load_error(const std::string& text) {
 }  // namespace
 
 TEST(TrajectoryProfile, GrovesProfilesLoadAndRun) {
-  // Profile_0: 60 s (6001 rows) at rest at 51 N, 0 E, 10 m (CHECK_VALUES.md: |g| = 9.81159562 m/s^2).
+  // Profile_0: 60 s (6001 rows) at rest at 51 N, 0 E, 10 m (docs/CHECK_VALUES.md: |g| = 9.81159562 m/s^2).
   // Profile_1: 60 s of car motion with two 90 deg turns; Profile_2: 175 s of car motion.
   const double spans[] = {60.0, 60.0, 175.0};
   for (int i = 0; i < 3; ++i) {

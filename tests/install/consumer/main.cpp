@@ -10,7 +10,7 @@
 #include "nav/core/earth.hpp"
 
 int main() {
-  // WGS-84 at latitude 45 deg, longitude 0, height 0 (CHECK_VALUES.md):
+  // WGS-84 at latitude 45 deg, longitude 0, height 0 (docs/CHECK_VALUES.md):
   // r^e = (4517590.8788, 0, 4487348.4089) m.
   const double deg = std::acos(-1.0) / 180.0;
   const Eigen::Vector3d r_eb_e = navmc::nav::geodetic_to_ecef({45.0 * deg, 0.0, 0.0});
