@@ -71,6 +71,10 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out,
     const std::string label = name + " updates per trial";
     std::printf("  %-38s %12.1f\n", label.c_str(), m.trials > 0 ? static_cast<double>(total) / m.trials : 0.0);
   }
+  for (const auto& n : m.event_nis) {  // their NIS per dof over all updates (1 when consistent)
+    const std::string label = n.name + " NIS per dof (95% bounds)";
+    std::printf("  %-38s %12.4g  [%.4g, %.4g]\n", label.c_str(), n.nis_per_dof, n.bounds.lower, n.bounds.upper);
+  }
   std::printf("  %-38s %12lld\n", s.filter.aiding.any() ? "rejected updates (gate)" : "rejected GNSS updates",
               static_cast<long long>(m.rejected_updates));
   std::printf("  %-38s %12lld\n", "saturated IMU samples", static_cast<long long>(m.saturated_samples));

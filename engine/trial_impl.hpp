@@ -146,8 +146,14 @@ class Trial {
   void aid_updates(std::int64_t k, int epoch, const AidsDue& due);
   // The truth is stationary at t (detection: scenario), by a cursor over ctx.stationary.
   bool truth_stationary(double t);
+  // An aid's update: counted when accepted; its NIS (and dimension) summed
+  // whether accepted or gated out, as the GNSS NIS is (TrialRecord::event_nis).
   void count(Aid a, int epoch, const nav::UpdateResult& r) {
     if (r.accepted) ++rec_.events(std::min<Eigen::Index>(epoch, rec_.events.rows() - 1), static_cast<int>(a));
+    if (std::isfinite(r.nis) && r.dim > 0) {
+      rec_.event_nis(static_cast<int>(a)) += r.nis;
+      rec_.event_nis_dof(static_cast<int>(a)) += r.dim;
+    }
   }
 
   const sim::Truth& truth_;

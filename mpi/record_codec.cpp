@@ -19,6 +19,7 @@ std::size_t payload_doubles(const analysis::EnsembleLayout& L) {
   n += K * L.nees.size();
   n += 2 * static_cast<std::size_t>(L.nis_capacity);  // nis + nis_time
   n += K * L.events.size();                           // event counts (int64, the size of a double)
+  n += 2 * L.events.size();                           // event NIS sums and their dof (int64)
   return n;
 }
 
@@ -30,6 +31,8 @@ void check_sizes(const analysis::TrialRecord& r, const analysis::EnsembleLayout&
          r.variance[g].rows() == L.epochs() && r.variance[g].cols() == L.groups[g].dim;
   for (std::size_t b = 0; ok && b < L.nees.size(); ++b) ok = r.nees[b].size() == L.epochs();
   ok = ok && r.events.rows() == L.epochs() && r.events.cols() == static_cast<Eigen::Index>(L.events.size());
+  ok = ok && r.event_nis.size() == static_cast<Eigen::Index>(L.events.size()) &&
+       r.event_nis_dof.size() == static_cast<Eigen::Index>(L.events.size());
   if (!ok) throw std::invalid_argument("encode_record: the record does not match the layout");
 }
 
@@ -99,6 +102,8 @@ void encode_record(const analysis::TrialRecord& rec, const analysis::EnsembleLay
   w.words(rec.nis.data(), rec.nis.size());
   w.words(rec.nis_time.data(), rec.nis_time.size());
   w.ints(rec.events.data(), rec.events.size());
+  w.words(rec.event_nis.data(), rec.event_nis.size());
+  w.ints(rec.event_nis_dof.data(), rec.event_nis_dof.size());
 }
 
 void decode_record(const std::byte* in, const analysis::EnsembleLayout& layout, analysis::TrialRecord& rec) {
@@ -131,6 +136,8 @@ void decode_record(const std::byte* in, const analysis::EnsembleLayout& layout, 
   r.words(rec.nis.data(), rec.nis.size());
   r.words(rec.nis_time.data(), rec.nis_time.size());
   r.ints(rec.events.data(), rec.events.size());
+  r.words(rec.event_nis.data(), rec.event_nis.size());
+  r.ints(rec.event_nis_dof.data(), rec.event_nis_dof.size());
 }
 
 }  // namespace navmc::mpi

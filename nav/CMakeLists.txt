@@ -29,7 +29,7 @@ add_library(navmc::nav_models ALIAS navmc_nav_models)
 add_library(navmc_nav)
 # InsGnssFilter<N>, one unit per state capacity (cmake/StateSizes.cmake).
 navmc_state_size_units(navmc_nav ins_gnss_filter "nav/filter/ins_gnss_filter_impl.hpp"
-  "template class navmc::nav::InsGnssFilter<@N@>;")
+  "template class navmc::nav::InsGnssFilter<@N@>;\nNAVMC_FILTER_KERNELS(@N@)")
 add_library(navmc::nav ALIAS navmc_nav)
 target_link_libraries(navmc_nav PUBLIC navmc_nav_models PRIVATE $<BUILD_INTERFACE:navmc_options>)
 

@@ -152,7 +152,7 @@ double avar_gauss_markov(double sigma, double T, double tau) {
     // series of the exact form: 2x/3 - x^2/2 + 7x^3/30 - x^4/12 + O(x^5)
     return sigma * sigma * x * (2.0 / 3.0 + x * (-0.5 + x * (7.0 / 30.0 - x / 12.0)));
   }
-  // CHECK_VALUES.md: (2 sigma^2 / x) [1 - (3 - 4 e^-x + e^-2x) / (2x)]
+  // docs/CHECK_VALUES.md: (2 sigma^2 / x) [1 - (3 - 4 e^-x + e^-2x) / (2x)]
   const double e1 = std::exp(-x), e2 = std::exp(-2.0 * x);
   return (2.0 * sigma * sigma / x) * (1.0 - (3.0 - 4.0 * e1 + e2) / (2.0 * x));
 }

@@ -1,5 +1,5 @@
 // Allan variance: the overlapping estimator and the theoretical curves of the
-// usual sensor-error terms (IEEE Std 952-1997 Annex C; CHECK_VALUES.md).
+// usual sensor-error terms (IEEE Std 952-1997 Annex C; docs/CHECK_VALUES.md).
 // Eigen only; knows nothing of sim/.
 //
 // Data are increments x_k = y_k dt of a rate y (gyro: rad, rate rad/s;
@@ -81,7 +81,7 @@ double avar_white(double N, double tau);
 /// Rate random walk of root-PSD K: K^2 tau / 3.
 double avar_random_walk(double K, double tau);
 /// First-order Gauss-Markov of stationary sigma and correlation time T, exact
-/// (CHECK_VALUES.md; x = tau / T):
+/// (docs/CHECK_VALUES.md; x = tau / T):
 ///   (2 sigma^2 / x) [1 - (3 - 4 e^-x + e^-2x) / (2x)]   (series for x < 1e-3).
 double avar_gauss_markov(double sigma, double T, double tau);
 /// Quantization of the increments with step q and the residual carried

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
+#include <vector>
 
 namespace navmc::analysis::h5 {
 namespace {
@@ -137,6 +139,29 @@ void write_run(Group& root, const EnsembleAccumulator& acc, const RunSummary& su
                                {static_cast<std::size_t>(c.rows()), static_cast<std::size_t>(c.cols())});
     d.set_attr("columns", layout.events);
     d.set_attr("trials", static_cast<std::int64_t>(acc.trials()));
+    // The NIS of each aid, per dof over all its updates and trials, and the
+    // chi-square interval of that mean (summary.event_nis); NaN: no update.
+    std::vector<double> per_dof, lower, upper;
+    std::vector<std::int64_t> dof;
+    for (std::size_t e = 0; e < layout.events.size(); ++e) {
+      const auto i = static_cast<Eigen::Index>(e);
+      dof.push_back(acc.event_nis_dof()(i));
+      per_dof.push_back(std::numeric_limits<double>::quiet_NaN());
+      lower.push_back(std::numeric_limits<double>::quiet_NaN());
+      upper.push_back(std::numeric_limits<double>::quiet_NaN());
+      for (const auto& n : summary.event_nis)
+        if (n.name == layout.events[e]) {
+          per_dof.back() = n.nis_per_dof;
+          lower.back() = n.bounds.lower;
+          upper.back() = n.bounds.upper;
+        }
+    }
+    Dataset nis = ev.write("nis_per_dof", per_dof);
+    nis.set_attr("columns", layout.events);
+    nis.set_attr("lower95", lower);
+    nis.set_attr("upper95", upper);
+    nis.set_attr("confidence", layout.confidence);
+    ev.write_int64("nis_dof", dof);
   }
 
   // Summary scalars.

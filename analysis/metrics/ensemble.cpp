@@ -71,6 +71,8 @@ void TrialRecord::resize(const EnsembleLayout& layout) {
   nis.resize(layout.nis_capacity);
   nis_time.resize(layout.nis_capacity);
   events.resize(K, static_cast<Eigen::Index>(layout.events.size()));
+  event_nis.resize(static_cast<Eigen::Index>(layout.events.size()));
+  event_nis_dof.resize(static_cast<Eigen::Index>(layout.events.size()));
   reset();
 }
 
@@ -86,6 +88,8 @@ void TrialRecord::reset() {
   rejected_updates = 0;
   saturated_samples = 0;
   events.setZero();
+  event_nis.setZero();
+  event_nis_dof.setZero();
 }
 
 void TrialRecord::add_nis(double time, double value) {
@@ -132,6 +136,8 @@ EnsembleAccumulator::EnsembleAccumulator(EnsembleLayout layout) : layout_(std::m
   nis_.mean = Eigen::VectorXd::Zero(layout_.nis_capacity);
   nis_time_ = Eigen::VectorXd::Constant(layout_.nis_capacity, nan);
   events_ = RowMatrixXi64::Zero(K, static_cast<Eigen::Index>(layout_.events.size()));
+  event_nis_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(layout_.events.size()));
+  event_nis_dof_ = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>::Zero(static_cast<Eigen::Index>(layout_.events.size()));
 }
 
 void EnsembleAccumulator::check_record(const TrialRecord& r) const {
@@ -153,6 +159,9 @@ void EnsembleAccumulator::check_record(const TrialRecord& r) const {
           who + "NIS storage does not match nis_capacity");
   require(r.events.rows() == K && r.events.cols() == static_cast<Eigen::Index>(layout_.events.size()),
           who + "event counts are not K x events");
+  require(r.event_nis.size() == static_cast<Eigen::Index>(layout_.events.size()) &&
+              r.event_nis_dof.size() == static_cast<Eigen::Index>(layout_.events.size()),
+          who + "event NIS sums are not one per event");
 }
 
 void EnsembleAccumulator::add(const TrialRecord& r) {
@@ -181,6 +190,8 @@ void EnsembleAccumulator::add(const TrialRecord& r) {
   rejected_updates_ += r.rejected_updates;
   saturated_samples_ += r.saturated_samples;
   events_ += r.events;
+  event_nis_ += r.event_nis;
+  event_nis_dof_ += r.event_nis_dof;
 
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     GroupSums& s = groups_[g];
@@ -345,6 +356,18 @@ RunSummary summarize(const EnsembleAccumulator& acc) {
   s.saturated_samples = acc.saturated_samples();
   for (std::size_t e = 0; e < acc.layout().events.size(); ++e)
     s.events.emplace_back(acc.layout().events[e], acc.events().col(static_cast<Eigen::Index>(e)).sum());
+  for (std::size_t e = 0; e < acc.layout().events.size(); ++e) {
+    const auto i = static_cast<Eigen::Index>(e);
+    const std::int64_t dof = acc.event_nis_dof()(i);
+    if (dof <= 0) continue;
+    RunSummary::EventNis n;
+    n.name = acc.layout().events[e];
+    n.dof = dof;
+    n.nis_per_dof = acc.event_nis()(i) / static_cast<double>(dof);
+    const Interval c = chi2_interval(static_cast<double>(dof), layout.confidence);
+    n.bounds = {c.lower / static_cast<double>(dof), c.upper / static_cast<double>(dof)};
+    s.event_nis.push_back(n);
+  }
 
   const int g = layout.group_index(layout.position_group);
   if (g >= 0 && layout.epochs() > 0) {

@@ -88,6 +88,11 @@ struct TrialRecord {
   std::int64_t rejected_updates = 0;   ///< measurement updates rejected by the gate
   std::int64_t saturated_samples = 0;  ///< IMU samples clipped at the sensor range
   RowMatrixXi64 events;                ///< K x layout.events.size(): events per statistics interval
+  /// Per event (layout.events): the sum of the NIS of every update attempted,
+  /// accepted or gated out, and the sum of their dimensions: for a consistent filter event_nis(e) is
+  /// chi-square with event_nis_dof(e) dof (the land-vehicle aids).
+  Eigen::VectorXd event_nis;
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1> event_nis_dof;
 
   TrialRecord() = default;
   explicit TrialRecord(const EnsembleLayout& layout) { resize(layout); }
@@ -134,6 +139,10 @@ class EnsembleAccumulator {
   [[nodiscard]] std::int64_t saturated_samples() const { return saturated_samples_; }
   /// Events per statistics interval summed over the trials in the statistics (K x E).
   [[nodiscard]] const RowMatrixXi64& events() const { return events_; }
+  /// Per event: the NIS summed over every update of every trial, and its dof
+  /// (TrialRecord::event_nis); summed in the order the trials are added.
+  [[nodiscard]] const Eigen::VectorXd& event_nis() const { return event_nis_; }
+  [[nodiscard]] const Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>& event_nis_dof() const { return event_nis_dof_; }
 
   // Per group g, K x m; an element with no sample is NaN (std needs two).
   [[nodiscard]] RowMatrixXd mean(int g) const;   ///< mean error over trials
@@ -190,6 +199,8 @@ class EnsembleAccumulator {
   std::int64_t rejected_updates_ = 0;
   std::int64_t saturated_samples_ = 0;
   RowMatrixXi64 events_;
+  Eigen::VectorXd event_nis_;
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1> event_nis_dof_;
   std::vector<GroupSums> groups_;
   std::vector<MeanSums> nees_;
   MeanSums nis_;
@@ -217,6 +228,15 @@ struct RunSummary {
   std::int64_t rejected_updates = 0;
   std::int64_t saturated_samples = 0;
   std::vector<std::pair<std::string, std::int64_t>> events;  ///< per event name: total over trials and epochs
+  /// Per event with updates: its NIS per dof over all updates and trials (1 for a
+  /// consistent filter) and the chi-square interval of that mean at the layout's confidence.
+  struct EventNis {
+    std::string name;
+    std::int64_t dof = 0;  ///< summed over the updates
+    double nis_per_dof = std::numeric_limits<double>::quiet_NaN();
+    Interval bounds{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  };
+  std::vector<EventNis> event_nis;
   double run_time = std::numeric_limits<double>::quiet_NaN();           ///< [s] filled by the caller
   double trials_per_second = std::numeric_limits<double>::quiet_NaN();  ///< filled by the caller
 };

@@ -659,4 +659,15 @@ void structured_predict(SquareMatrix<N>& P, Eigen::Matrix<double, N, 1>* x, cons
 NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_ERROR_MODEL_EXTERN)
 #undef NAVMC_ERROR_MODEL_EXTERN
 
+// The covariance kernel the filter runs, at each capacity compiled once, in
+// the filter's own unit (NAVMC_FILTER_KERNELS in ins_gnss_filter_impl.hpp):
+// every other unit (the tests, the engine) calls that instance instead of
+// compiling the kernel (baseline and AVX2) again.
+#define NAVMC_STRUCTURED_PREDICT_EXTERN(N)                                                                    \
+  extern template void structured_predict<N>(SquareMatrix<N>&, Eigen::Matrix<double, N, 1>*,                \
+                                             const ErrorDynamicsBlocks<N>&, const NoiseDensityBlocks<N>&, double, \
+                                             Discretization);
+NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_STRUCTURED_PREDICT_EXTERN)
+#undef NAVMC_STRUCTURED_PREDICT_EXTERN
+
 }  // namespace navmc::nav

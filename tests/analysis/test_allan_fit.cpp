@@ -292,7 +292,9 @@ double check_triad(const Truth& t, const Eigen::MatrixXd& adev, const sim::Allan
     std::printf("    %-6c %12.5g %12.5g %+8.2f%% | %12.5g %12.5g %+8.2f%% | %12.5g %12.5g %+8.2f%%  (inside %d/%d)\n",
                 "xyz"[a], x.terms.white, t.N, 100 * eN, x.terms.gm_sigma, t.sigma, 100 * eS, x.terms.random_walk, t.K,
                 100 * eK, x.taus_inside, x.taus_used);
-    EXPECT_LT(std::abs(eN), 0.05) << t.name << " N, axis " << a;
+    // N as the other terms: within k Cramer-Rao sigmas (0.06% for 4 h at
+    // 100 Hz; measured, seed 21: at most 0.11%, 1.9 sigma, over the six axes).
+    EXPECT_LT(std::abs(eN), k * crb.N) << t.name << " N, axis " << a << " (CRB " << crb.N << ")";
     EXPECT_LT(std::abs(eS), k * crb.sigma) << t.name << " GM sigma, axis " << a << " (CRB " << crb.sigma << ")";
     EXPECT_LT(std::abs(eK), k * crb.K) << t.name << " K, axis " << a << " (CRB " << crb.K << ")";
     inside += x.taus_inside;

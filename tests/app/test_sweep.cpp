@@ -349,6 +349,39 @@ TEST(SweepFile, CovarianceSweepResumesAndNamesTheDominantSource) {
     const h5::Array m = f.root().read("sweep/table/max_outage_horizontal_error");
     const h5::Array fin = f.root().read("sweep/table/final_horizontal_error");
     for (std::size_t p = 0; p < 3; ++p) EXPECT_GT(m(p), fin(p)) << p;
+    // The dominant source, recomputed here from each point's own groups: at
+    // the epoch that ends the outage (the last before its end), the source of
+    // /budget/position_ned with the largest N + E variance, and its share of
+    // the true horizontal variance sigma_N^2 + sigma_E^2; the sources' N + E
+    // variances add up to that total (docs/COVARIANCE.md).
+    const std::vector<std::string> dominant = f.root().read_strings("sweep/table/dominant_source");
+    const h5::Array share = f.root().read("sweep/table/dominant_source_share");
+    ASSERT_EQ(dominant.size(), 3u);
+    for (std::size_t p = 0; p < 3; ++p) {
+      const h5::Group pt = f.root().open_group("points/00" + std::to_string(p));
+      const h5::Array time = pt.read("time"), sd = pt.read("covariance/position_ned/true");
+      std::size_t at = 0;
+      while (at + 1 < time.size() && time(at + 1) < 90.0) ++at;  // the outage is [60 s, 90 s)
+      ASSERT_GE(time(at), 60.0);
+      const double total = sd(at, 0) * sd(at, 0) + sd(at, 1) * sd(at, 1);
+      const h5::Group b = pt.open_group("budget/position_ned");
+      double best = -1.0, sum = 0.0;
+      std::string best_source;
+      for (const std::string& src : b.attr_strings("sources")) {
+        const h5::Array a = b.read(src);
+        const double v = a(at, 0) + a(at, 1);
+        sum += v;
+        if (v > best) {
+          best = v;
+          best_source = src;
+        }
+      }
+      EXPECT_NEAR(sum, total, 1e-9 * total) << "point " << p;
+      EXPECT_EQ(dominant[p], best_source) << "point " << p;
+      EXPECT_NEAR(share(p), best / total, 1e-12) << "point " << p;
+      EXPECT_GT(share(p), 0.0);
+      EXPECT_LE(share(p), 1.0 + 1e-12);
+    }
   }
   SweepCommand i = small_sweep(part);
   i.method = "covariance";

@@ -5,7 +5,9 @@
 // intervals of the true sigma and of the expected NEES.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -98,6 +100,32 @@ double inside_share(const Eigen::MatrixXd& ms, const CovarianceQuantity& q, int 
   return static_cast<double>(in) / n;
 }
 
+// The smallest inside_share over position, velocity and attitude and their
+// components: the statistic expect_matches_monte_carlo() bounds by 0.95.
+double min_inside_share(const Analysed& a, const MonteCarlo& mc) {
+  double m = 1.0;
+  for (const ErrorGroup g : {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned}) {
+    const CovarianceQuantity* q = a.r.find(g);
+    std::size_t gi = 0;
+    while (mc.names[gi] != engine::info(g).name) ++gi;
+    for (int c = 0; c < 3; ++c) m = std::min(m, inside_share(mc.ms[gi], *q, c, mc.trials));
+  }
+  return m;
+}
+
+// Share of epochs at which the expected NEES of block b lies in the 99%
+// interval of the Monte-Carlo ANEES (its sample standard error).
+double nees_inside_share(const Analysed& a, const MonteCarlo& mc, int b) {
+  const double z = 2.5758;
+  int in = 0, n = 0;
+  for (Eigen::Index k = 1; k < mc.nees_mean.rows(); ++k) {
+    const double half = z * std::sqrt(mc.nees_var(k, b) / mc.trials);
+    ++n;
+    if (std::abs(a.r.expected_nees[static_cast<std::size_t>(b)](k) - mc.nees_mean(k, b)) <= half) ++in;
+  }
+  return static_cast<double>(in) / n;
+}
+
 void expect_matches_monte_carlo(const Analysed& a, const MonteCarlo& mc, const std::string& what) {
   for (const ErrorGroup g : {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned}) {
     const CovarianceQuantity* q = a.r.find(g);
@@ -186,16 +214,7 @@ TEST(Covariance, MismatchedFilterAgreesWithMonteCarlo) {
   const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
   expect_matches_monte_carlo(a, mc, "tactical, 15-state random-walk filter");
   // The expected NEES inside the 99% interval of the Monte-Carlo ANEES.
-  const double z = 2.5758;
-  for (int b = 0; b < 3; ++b) {
-    int in = 0, n = 0;
-    for (Eigen::Index k = 1; k < mc.nees_mean.rows(); ++k) {
-      const double half = z * std::sqrt(mc.nees_var(k, b) / mc.trials);
-      ++n;
-      if (std::abs(a.r.expected_nees[static_cast<std::size_t>(b)](k) - mc.nees_mean(k, b)) <= half) ++in;
-    }
-    EXPECT_GE(static_cast<double>(in) / n, 0.95) << "NEES block " << b;
-  }
+  for (int b = 0; b < 3; ++b) EXPECT_GE(nees_inside_share(a, mc, b), 0.95) << "NEES block " << b;
 }
 
 TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
@@ -230,4 +249,48 @@ TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
     const MonteCarlo mc = monte_carlo(a.s, a.truth, 400);
     expect_matches_monte_carlo(a, mc, c.source);
   }
+}
+
+// Not run in CI (DISABLED_; run with --gtest_also_run_disabled_tests): the
+// false-failure rate of the two Monte-Carlo tests above (issue 38). Their
+// statistic counts epochs inside a 99% band, and neighbouring epochs are
+// correlated, so the share's spread is wider than a binomial one; this runs
+// both tests' Monte Carlo over 20 seeds and prints the smallest shares
+// (docs/TESTING.md records the result).
+TEST(Covariance, DISABLED_FalseFailureRateOverSeeds) {
+  int failed_mismatched = 0, failed_each = 0;
+  double lowest_mismatched = 1.0, lowest_each = 1.0;
+  for (int seed = 1; seed <= 20; ++seed) {
+    const std::string seed_set = "seed=" + std::to_string(seed);
+    const Analysed a = analyse("budget_tactical_rw.yaml", {seed_set});
+    const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
+    double m = min_inside_share(a, mc);
+    for (int b = 0; b < 3; ++b) m = std::min(m, nees_inside_share(a, mc, b));
+    lowest_mismatched = std::min(lowest_mismatched, m);
+    failed_mismatched += m < 0.95;
+    double e = 1.0;
+    for (const char* source : {"imu.gyro.bias_instability", "imu.accel.scale_factor", "gnss.correlated_position_error"}) {
+      std::vector<std::string> set = {seed_set, "imu={rate: 100 Hz, preset: ideal}",
+                                      "initial_errors={attitude: 0 deg, velocity: 0 m/s, position: 0 m}",
+                                      "gnss.position_noise=0 m", "gnss.velocity_noise=0 m/s",
+                                      "filter.model.imu={rate: 100 Hz, preset: tactical}",
+                                      "filter.model.initial_errors={attitude: [0.05 deg, 0.05 deg, 0.5 deg], "
+                                      "velocity: 0.1 m/s, position: 2 m}",
+                                      "filter.model.gnss={rate: 1 Hz, position_noise: [1.5 m, 1.5 m, 3 m], "
+                                      "velocity_noise: 0.05 m/s, lever_arm: [0.5 m, 0 m, -1.2 m]}"};
+      if (std::string(source) == "imu.gyro.bias_instability")
+        set.push_back("imu.gyro.bias_instability={sigma: 20 deg/h, correlation_time: 60 s}");
+      if (std::string(source) == "imu.accel.scale_factor") set.push_back("imu.accel.scale_factor={sigma: 3000 ppm}");
+      if (std::string(source) != "gnss.correlated_position_error")
+        set.push_back("gnss.correlated_position_error={sigma: 0 m, correlation_time: 60 s}");
+      const Analysed b = analyse("budget_tactical_rw.yaml", set);
+      e = std::min(e, min_inside_share(b, monte_carlo(b.s, b.truth, 400)));
+    }
+    lowest_each = std::min(lowest_each, e);
+    failed_each += e < 0.95;
+    std::printf("seed %2d: MismatchedFilterAgreesWithMonteCarlo smallest share %.4f, EachSourceAlone %.4f\n", seed, m, e);
+  }
+  std::printf("over 20 seeds: MismatchedFilter failed %d (lowest %.4f), EachSourceAlone failed %d (lowest %.4f)\n",
+              failed_mismatched, lowest_mismatched, failed_each, lowest_each);
+  EXPECT_EQ(failed_mismatched + failed_each, 0);
 }

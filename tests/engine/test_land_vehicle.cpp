@@ -174,6 +174,46 @@ TEST(LandVehicle, MatchedFilterWithEveryAidPassesTheGate) {
   EXPECT_LT(m, bounds.upper / static_cast<double>(all));
   for (const auto& [name, total] : r.summary.events) EXPECT_GT(total, 0) << name;
   EXPECT_EQ(r.summary.diverged_trials, 0);
+  // Each aid's own NIS: summed over all its updates and trials it is
+  // chi-square with the summed dimensions as dof; its mean per dof inside the
+  // 99.9% interval (a factor 2 in a noise belief moves it by 4x or 1/4, far
+  // outside: the dof run to 1e5 and more). The odometer is the exception, and
+  // the test says so: its 1 mm quantization with the remainder carried has the
+  // variance q^2 / (6 T^2) the filter assumes while the car moves, but at rest
+  // (60 s of this run) the truncated pulse count of a noisy speed around 0 has
+  // 30% less (2.9e-4 against 4.17e-4 (m/s)^2; 2e5 outputs of Odometer::measure
+  // re-implemented in Python: 4.16e-4 at 15 m/s and 3.3 m/s, 2.9e-4 at 0, lag-1
+  // correlation +0.14), so the odometer's NIS per dof falls below its interval
+  // (measured 0.915 in [0.996, 1.004]); with quantization 0, and nothing else
+  // changed, it is inside (0.999): asserted below.
+  const auto nis_per_dof = [](const analysis::EnsembleAccumulator& acc, std::size_t e) {
+    const std::int64_t dof = acc.event_nis_dof()(static_cast<Eigen::Index>(e));
+    EXPECT_GT(dof, 0) << acc.layout().events[e];
+    const auto c = analysis::chi2_interval(static_cast<double>(dof), 0.999);
+    struct R {
+      double value, lower, upper;
+    };
+    return R{acc.event_nis()(static_cast<Eigen::Index>(e)) / static_cast<double>(dof), c.lower / static_cast<double>(dof),
+             c.upper / static_cast<double>(dof)};
+  };
+  for (std::size_t e = 0; e < L.events.size(); ++e) {
+    const auto n = nis_per_dof(st, e);
+    if (L.events[e] == "odometer") {
+      EXPECT_LT(n.value, n.lower) << "odometer: the at-rest quantization mismatch is gone; update docs/LAND_VEHICLE.md";
+    } else {
+      EXPECT_GT(n.value, n.lower) << L.events[e];
+      EXPECT_LT(n.value, n.upper) << L.events[e];
+    }
+  }
+  {
+    const app::RunResult q0 = run(load("aided_car.yaml", {"vehicle.odometer.quantization=0 m", "trials=40"}));
+    const auto& L0 = q0.stats->layout();
+    for (std::size_t e = 0; e < L0.events.size(); ++e) {
+      const auto n = nis_per_dof(*q0.stats, e);
+      EXPECT_GT(n.value, n.lower) << L0.events[e] << " without quantization";
+      EXPECT_LT(n.value, n.upper) << L0.events[e] << " without quantization";
+    }
+  }
 
   Loaded small = load("aided_car.yaml", {"trials=6", "duration=120 s", "gnss.outages[0].start=60 s",
                                          "gnss.outages[0].duration=20 s"});

@@ -41,6 +41,9 @@ void expect_same(const analysis::TrialRecord& a, const analysis::TrialRecord& b)
     EXPECT_TRUE(same_bits(a.nees[k].data(), b.nees[k].data(), a.nees[k].size()));
   EXPECT_TRUE(same_bits(a.nis.data(), b.nis.data(), a.nis.size()));
   EXPECT_TRUE(same_bits(a.nis_time.data(), b.nis_time.data(), a.nis_time.size()));
+  EXPECT_EQ(a.events, b.events);
+  EXPECT_TRUE(same_bits(a.event_nis.data(), b.event_nis.data(), a.event_nis.size()));
+  EXPECT_EQ(a.event_nis_dof, b.event_nis_dof);
 }
 
 }  // namespace
@@ -71,6 +74,21 @@ TEST(MpiCodec, RecordsSurviveBitForBit) {
     EXPECT_TRUE(same_bits(a.data(), b.data(), a.size()));
   }
   EXPECT_EQ(direct.diverged().size(), decoded.diverged().size());
+}
+
+TEST(MpiCodec, AidedRecordsKeepTheirEventsAndNis) {
+  // The land-vehicle aids' counts and NIS sums cross the wire too.
+  const app::Scenario s = app::load_scenario(source("tests/app/data/aided_car.yaml"), {"trials=2", "duration=60 s", "gnss.outages=[]"});
+  const sim::Truth truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);
+  const analysis::EnsembleLayout layout = engine::make_layout(s);
+  ASSERT_FALSE(layout.events.empty());
+  std::vector<std::byte> buf(mpi::record_bytes(layout));
+  analysis::TrialRecord rec(layout), back;
+  engine::run_trial(s, truth, 1, rec);
+  ASSERT_GT(rec.event_nis_dof.sum(), 0);
+  mpi::encode_record(rec, layout, buf.data());
+  mpi::decode_record(buf.data(), layout, back);
+  expect_same(rec, back);
 }
 
 TEST(MpiCodec, RejectsMalformedInput) {
