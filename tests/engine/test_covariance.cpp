@@ -86,56 +86,74 @@ MonteCarlo monte_carlo(const engine::Scenario& s, const sim::Truth& truth, int t
   return mc;
 }
 
-// Share of epochs at which the Monte-Carlo mean square lies in the 99%
-// chi-square interval of the predicted sigma^2 + mean^2 (T trials: T ms /
-// sigma^2 ~ chi2(T) for a zero-mean Gaussian error), per component.
-double inside_share(const Eigen::MatrixXd& ms, const CovarianceQuantity& q, int c, int T, int first_epoch = 1) {
-  const double lo = analysis::chi2_quantile(0.005, T) / T, hi = analysis::chi2_quantile(0.995, T) / T;
-  int in = 0, n = 0;
-  for (Eigen::Index k = first_epoch; k < ms.rows(); ++k) {
-    const double pred = q.true_sigma(k, c) * q.true_sigma(k, c) + q.mean(k, c) * q.mean(k, c);
-    ++n;
-    if (ms(k, c) >= lo * pred && ms(k, c) <= hi * pred) ++in;
-  }
-  return static_cast<double>(in) / n;
+// The Monte-Carlo comparisons test a few epochs well apart (before, at the
+// start and at the end of the 40 s outage, and later) with a Bonferroni bound:
+// every test of a case lies inside its two-sided interval at level
+// alpha = 0.001 / (number of tests), so a correct covariance analysis fails a
+// case with probability at most 0.001 whatever the correlation between epochs
+// and components. (The earlier statistic, 95% of all epochs inside a per-epoch
+// 99% band, failed at 11 and 12 of 20 seeds: the trials' constants move every
+// epoch together. DISABLED_FalseFailureRateOverSeeds measures both; docs/TESTING.md.)
+const std::vector<double> kTestTimes = {60.0, 100.0, 139.0, 200.0, 240.0};
+
+int epoch_at(const CovarianceResult& r, double t) {
+  for (std::size_t k = 0; k < r.time.size(); ++k)
+    if (std::abs(r.time[k] - t) < 1e-9) return static_cast<int>(k);
+  ADD_FAILURE() << "no output epoch at " << t << " s";
+  return 0;
 }
 
-// The smallest inside_share over position, velocity and attitude and their
-// components: the statistic expect_matches_monte_carlo() bounds by 0.95.
-double min_inside_share(const Analysed& a, const MonteCarlo& mc) {
-  double m = 1.0;
-  for (const ErrorGroup g : {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned}) {
-    const CovarianceQuantity* q = a.r.find(g);
-    std::size_t gi = 0;
-    while (mc.names[gi] != engine::info(g).name) ++gi;
-    for (int c = 0; c < 3; ++c) m = std::min(m, inside_share(mc.ms[gi], *q, c, mc.trials));
+// The tests of one case outside their intervals, each named in `failures`:
+// per test epoch, group (position, velocity, attitude) and component, the
+// Monte-Carlo mean square against the predicted sigma^2 + mean^2 (T trials:
+// T ms / pred ~ chi2(T) for a Gaussian error); with `nees`, per epoch and
+// block, the expected NEES against the Monte-Carlo ANEES (normal, its sample
+// standard error). alpha: the level of each test.
+int outside(const Analysed& a, const MonteCarlo& mc, double alpha, bool nees, std::vector<std::string>* failures) {
+  const int T = mc.trials;
+  const double lo = analysis::chi2_quantile(alpha / 2, T) / T, hi = analysis::chi2_quantile(1 - alpha / 2, T) / T;
+  const double z = analysis::normal_quantile(1 - alpha / 2);
+  int n = 0;
+  for (const double t : kTestTimes) {
+    const int k = epoch_at(a.r, t);
+    for (const ErrorGroup g : {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned}) {
+      const CovarianceQuantity* q = a.r.find(g);
+      std::size_t gi = 0;
+      while (mc.names[gi] != engine::info(g).name) ++gi;
+      for (int c = 0; c < 3; ++c) {
+        const double pred = q->true_sigma(k, c) * q->true_sigma(k, c) + q->mean(k, c) * q->mean(k, c);
+        const double ratio = mc.ms[gi](k, c) / pred;
+        if (!(ratio >= lo && ratio <= hi)) {
+          ++n;
+          if (failures)
+            failures->push_back(std::string(engine::info(g).name) + "[" + std::to_string(c) + "] at " +
+                                std::to_string(t) + " s: MC / predicted " + std::to_string(ratio) + " outside [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        }
+      }
+    }
+    for (int b = 0; nees && b < 3; ++b) {
+      const double e = a.r.expected_nees[static_cast<std::size_t>(b)](k), m = mc.nees_mean(k, b);
+      const double half = z * std::sqrt(mc.nees_var(k, b) / T);
+      if (!(std::abs(e - m) <= half)) {
+        ++n;
+        if (failures)
+          failures->push_back("NEES block " + std::to_string(b) + " at " + std::to_string(t) + " s: expected " +
+                              std::to_string(e) + ", Monte Carlo " + std::to_string(m) + " +- " + std::to_string(half));
+      }
+    }
   }
-  return m;
+  return n;
 }
 
-// Share of epochs at which the expected NEES of block b lies in the 99%
-// interval of the Monte-Carlo ANEES (its sample standard error).
-double nees_inside_share(const Analysed& a, const MonteCarlo& mc, int b) {
-  const double z = 2.5758;
-  int in = 0, n = 0;
-  for (Eigen::Index k = 1; k < mc.nees_mean.rows(); ++k) {
-    const double half = z * std::sqrt(mc.nees_var(k, b) / mc.trials);
-    ++n;
-    if (std::abs(a.r.expected_nees[static_cast<std::size_t>(b)](k) - mc.nees_mean(k, b)) <= half) ++in;
-  }
-  return static_cast<double>(in) / n;
-}
+// Tests per case: epochs x 3 groups x 3 components (+ epochs x 3 NEES blocks).
+int tests_per_case(bool nees) { return static_cast<int>(kTestTimes.size()) * (9 + (nees ? 3 : 0)); }
 
-void expect_matches_monte_carlo(const Analysed& a, const MonteCarlo& mc, const std::string& what) {
-  for (const ErrorGroup g : {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned}) {
-    const CovarianceQuantity* q = a.r.find(g);
-    ASSERT_NE(q, nullptr);
-    const std::string name(engine::info(g).name);
-    std::size_t gi = 0;
-    while (mc.names[gi] != name) ++gi;
-    for (int c = 0; c < 3; ++c)
-      EXPECT_GE(inside_share(mc.ms[gi], *q, c, mc.trials), 0.95) << what << ": " << name << " component " << c;
-  }
+void expect_matches_monte_carlo(const Analysed& a, const MonteCarlo& mc, double alpha, bool nees,
+                                const std::string& what) {
+  std::vector<std::string> failures;
+  EXPECT_EQ(outside(a, mc, alpha, nees, &failures), 0) << what;
+  for (const std::string& f : failures) ADD_FAILURE() << what << ": " << f;
 }
 
 }  // namespace
@@ -210,11 +228,12 @@ TEST(Covariance, FreeInertialClosedForms) {
 }
 
 TEST(Covariance, MismatchedFilterAgreesWithMonteCarlo) {
+  // 1000 trials; 60 tests at alpha = 0.001 / 60 each: mean squares within
+  // about +-19% of the prediction, the expected NEES within its z = 4.3
+  // standard errors.
   const Analysed a = analyse("budget_tactical_rw.yaml");
   const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
-  expect_matches_monte_carlo(a, mc, "tactical, 15-state random-walk filter");
-  // The expected NEES inside the 99% interval of the Monte-Carlo ANEES.
-  for (int b = 0; b < 3; ++b) EXPECT_GE(nees_inside_share(a, mc, b), 0.95) << "NEES block " << b;
+  expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "tactical, 15-state random-walk filter");
 }
 
 TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
@@ -246,29 +265,49 @@ TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
                   "lever_arm: [0.5 m, 0 m, -1.2 m]}");
     const Analysed a = analyse("budget_tactical_rw.yaml", set);
     ASSERT_EQ(a.r.sources, std::vector<std::string>{c.source});
+    // 400 trials; 3 cases x 45 tests at alpha = 0.001 / 135 each (mean
+    // squares within about +-32% of the prediction).
     const MonteCarlo mc = monte_carlo(a.s, a.truth, 400);
-    expect_matches_monte_carlo(a, mc, c.source);
+    expect_matches_monte_carlo(a, mc, 0.001 / (3.0 * tests_per_case(false)), false, c.source);
   }
 }
 
 // Not run in CI (DISABLED_; run with --gtest_also_run_disabled_tests): the
-// false-failure rate of the two Monte-Carlo tests above (issue 38). Their
-// statistic counts epochs inside a 99% band, and neighbouring epochs are
-// correlated, so the share's spread is wider than a binomial one; this runs
-// both tests' Monte Carlo over 20 seeds and prints the smallest shares
-// (docs/TESTING.md records the result).
+// false-failure rate of the two Monte-Carlo tests above over 20 seeds (issue
+// 38): how many seeds fail each test's Bonferroni criterion, and how many
+// would fail the earlier one (95% of all epochs inside a per-epoch 99% band).
+// docs/TESTING.md records the result.
+double old_share(const Analysed& a, const MonteCarlo& mc) {
+  const int T = mc.trials;
+  const double lo = analysis::chi2_quantile(0.005, T) / T, hi = analysis::chi2_quantile(0.995, T) / T;
+  double m = 1.0;
+  for (const ErrorGroup g : {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned}) {
+    const CovarianceQuantity* q = a.r.find(g);
+    std::size_t gi = 0;
+    while (mc.names[gi] != engine::info(g).name) ++gi;
+    for (int c = 0; c < 3; ++c) {
+      int in = 0, n = 0;
+      for (Eigen::Index k = 1; k < mc.ms[gi].rows(); ++k, ++n) {
+        const double pred = q->true_sigma(k, c) * q->true_sigma(k, c) + q->mean(k, c) * q->mean(k, c);
+        in += mc.ms[gi](k, c) >= lo * pred && mc.ms[gi](k, c) <= hi * pred;
+      }
+      m = std::min(m, static_cast<double>(in) / n);
+    }
+  }
+  return m;
+}
+
 TEST(Covariance, DISABLED_FalseFailureRateOverSeeds) {
-  int failed_mismatched = 0, failed_each = 0;
-  double lowest_mismatched = 1.0, lowest_each = 1.0;
+  int failed_mismatched = 0, failed_each = 0, old_mismatched = 0, old_each = 0;
   for (int seed = 1; seed <= 20; ++seed) {
     const std::string seed_set = "seed=" + std::to_string(seed);
     const Analysed a = analyse("budget_tactical_rw.yaml", {seed_set});
     const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
-    double m = min_inside_share(a, mc);
-    for (int b = 0; b < 3; ++b) m = std::min(m, nees_inside_share(a, mc, b));
-    lowest_mismatched = std::min(lowest_mismatched, m);
-    failed_mismatched += m < 0.95;
-    double e = 1.0;
+    const int n = outside(a, mc, 0.001 / tests_per_case(true), true, nullptr);
+    failed_mismatched += n > 0;
+    old_mismatched += old_share(a, mc) < 0.95;
+    int e = 0;
+    bool old_failed = false;
     for (const char* source : {"imu.gyro.bias_instability", "imu.accel.scale_factor", "gnss.correlated_position_error"}) {
       std::vector<std::string> set = {seed_set, "imu={rate: 100 Hz, preset: ideal}",
                                       "initial_errors={attitude: 0 deg, velocity: 0 m/s, position: 0 m}",
@@ -284,13 +323,15 @@ TEST(Covariance, DISABLED_FalseFailureRateOverSeeds) {
       if (std::string(source) != "gnss.correlated_position_error")
         set.push_back("gnss.correlated_position_error={sigma: 0 m, correlation_time: 60 s}");
       const Analysed b = analyse("budget_tactical_rw.yaml", set);
-      e = std::min(e, min_inside_share(b, monte_carlo(b.s, b.truth, 400)));
+      const MonteCarlo mb = monte_carlo(b.s, b.truth, 400);
+      e += outside(b, mb, 0.001 / (3.0 * tests_per_case(false)), false, nullptr);
+      old_failed = old_failed || old_share(b, mb) < 0.95;
     }
-    lowest_each = std::min(lowest_each, e);
-    failed_each += e < 0.95;
-    std::printf("seed %2d: MismatchedFilterAgreesWithMonteCarlo smallest share %.4f, EachSourceAlone %.4f\n", seed, m, e);
+    failed_each += e > 0;
+    old_each += old_failed;
+    std::printf("seed %2d: MismatchedFilter %d tests outside, EachSourceAlone %d\n", seed, n, e);
   }
-  std::printf("over 20 seeds: MismatchedFilter failed %d (lowest %.4f), EachSourceAlone failed %d (lowest %.4f)\n",
-              failed_mismatched, lowest_mismatched, failed_each, lowest_each);
+  std::printf("over 20 seeds: MismatchedFilter failed %d (earlier statistic %d), EachSourceAlone failed %d (earlier %d)\n",
+              failed_mismatched, old_mismatched, failed_each, old_each);
   EXPECT_EQ(failed_mismatched + failed_each, 0);
 }
