@@ -5,8 +5,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # navmc_test(NAME SOURCES src... LIBS lib...) : one GoogleTest executable, discovered by ctest.
+# COST: ctest's scheduling weight of every test of the executable (ctest -j
+# starts the costliest first; a fresh clone has no timing history, and a long
+# test started last would run alone at the end).
 function(navmc_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "COST" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main navmc_options)
@@ -25,7 +31,7 @@ function(navmc_test name)
   target_compile_definitions(${name} PRIVATE
     NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NAVMC_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data/reference")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST ${T_COST})
 endfunction()
 
 # ---- nav/: the estimator
@@ -65,9 +71,9 @@ navmc_test(test_consistency_example SOURCES analysis/test_consistency_example.cp
 # The beliefs need a loaded scenario only; the ensemble tests run the command line's run (cmd_run, run_monte_carlo).
 navmc_test(test_beliefs SOURCES engine/test_beliefs.cpp LIBS navmc::config navmc::engine)
 navmc_test(test_engine SOURCES engine/test_engine.cpp engine/test_satellites.cpp engine/test_land_vehicle.cpp
-  LIBS navmc::cli)
+  LIBS navmc::cli COST 20)
 # The covariance analysis against a matched filter, closed forms and Monte Carlo.
-navmc_test(test_covariance SOURCES engine/test_covariance.cpp LIBS navmc::config navmc::engine)
+navmc_test(test_covariance SOURCES engine/test_covariance.cpp LIBS navmc::config navmc::engine COST 100)
 
 # ---- mpi/: the record codec and scenario round trip of the MPI build, in every build
 navmc_test(test_record_codec SOURCES mpi/test_record_codec.cpp LIBS navmc::config navmc::engine navmc_record_codec)
@@ -90,7 +96,7 @@ set_tests_properties(check_gate PROPERTIES TIMEOUT 300)
 # Gauss-Markov and consider states against the gate (issue 17).
 add_test(NAME honest_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/honest_models.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/honest)
-set_tests_properties(honest_models PROPERTIES TIMEOUT 900)
+set_tests_properties(honest_models PROPERTIES TIMEOUT 900 COST 1000)
 # navmc budget and the covariance sweep from the command line (issue 18).
 add_test(NAME budget_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/budget_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(budget_cli PROPERTIES TIMEOUT 300)
@@ -105,6 +111,8 @@ set_tests_properties(vehicle_cli PROPERTIES TIMEOUT 300)
 add_test(NAME bad_scenarios COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_scenarios.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/bad)
 set_tests_properties(bad_scenarios PROPERTIES TIMEOUT 600)
+# Scheduling weights of the longer scripts (seconds of a Release run, 2026-12-22).
+set_tests_properties(check_gate budget_cli interop_cli satellites_cli vehicle_cli bad_scenarios PROPERTIES COST 10)
 # The installed package: cmake --install into a temporary prefix, then a project
 # outside the tree (tests/install/consumer) does find_package(navmc).
 add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
@@ -112,7 +120,7 @@ add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_package -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
   -DEigen3_DIR=${Eigen3_DIR} -DBUILD_TYPE=$<CONFIG> -DSANITIZE=${NAVMC_SANITIZE}
   -P ${PROJECT_SOURCE_DIR}/tests/install/install_test.cmake)
-set_tests_properties(install_package PROPERTIES TIMEOUT 300)
+set_tests_properties(install_package PROPERTIES TIMEOUT 300 COST 10)
 
 # ---- reliability: navmc as a process under interrupts, write failures and
 # divergence; the fuzz target's regressions replayed in every build.

@@ -7,15 +7,20 @@
 set -eu
 cd "$(dirname "$0")/.."
 BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
-# Nothing is excluded by default. Measured (2026-12-13, 2 cores shared with
-# other builds): the whole suite takes 351 s under ASan with -j2; the slowest
-# are Engine.OpenLoopDegradesWithAConsumerImuOverAnHour (109 s),
-# Engine.OpenAndClosedLoopAgreeForANavigationGradeImu (98 s),
-# SweepPhysics.OutageErrorFallsWithImuGradeByMoreThanTenTimes (79 s) and
-# check_gate (52 s); they run the whole Monte-Carlo engine for long scenarios,
-# so they stay in. SANITIZE_EXCLUDE (a ctest -E regex) is for a slower machine.
+# Excluded by default: the three tests whose purpose is a statistic of long
+# Monte-Carlo runs, which need their trial counts (the Release stage runs
+# them): honest_models (four 100-trial, 30-minute runs against the gate),
+# Covariance.MismatchedFilterAgreesWithMonteCarlo (1000 trials) and
+# Covariance.EachSourceAloneAgreesWithMonteCarlo (3 x 400). Under ASan they
+# took 300, 183 and 166 s of the suite's 826 s (fresh clone, 2026-12-22),
+# longer than the whole Release stage. What they run is run here by shorter
+# tests: the Gauss-Markov and consider filter of default.yaml (48 states) in
+# the SweepFile tests' Monte-Carlo and covariance sweeps, the covariance
+# analysis with its sources in Covariance.MatchedFilterTrueCovarianceIsItsOwn
+# and SourcesAddUpToTheTotal, the trial in every Engine test, navmc run
+# --check in check_gate. SANITIZE_EXCLUDE=' ' (a space) runs everything.
 # No LSan suppressions: no leak was reported, libgomp's included.
-EXCLUDE="${SANITIZE_EXCLUDE:-}"
+EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo)\$}"
 ./tools/setup.sh
 # -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-capacity units of the
 # filter and the trial (cmake/StateSizes.cmake) dominate the build, and
@@ -34,7 +39,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:halt_on_err
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 start=$(date +%s)
 status=0
-if [ -n "$EXCLUDE" ]; then
+if [ -n "$(echo "$EXCLUDE" | tr -d ' ')" ]; then
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${SANITIZE_JOBS:-$(nproc)}" -E "$EXCLUDE" || status=$?
 else
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${SANITIZE_JOBS:-$(nproc)}" || status=$?
