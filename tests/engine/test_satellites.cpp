@@ -66,13 +66,12 @@ SatRun run(std::vector<std::string> set) {
 }
 
 // The gate of Engine.MatchedFilterIsConsistent: ANEES of position, velocity
-// and attitude inside the 95% interval at >= 85% of epochs; the mean NIS over
-// all updates and trials inside its 99.9% chi-square interval.
-void expect_passes_gate(const analysis::EnsembleAccumulator& st) {
+// and attitude (or the blocks named) inside the 95% interval at >= 85% of
+// epochs; the mean NIS over all updates and trials inside its 99.9% chi-square interval.
+void expect_passes_gate(const analysis::EnsembleAccumulator& st,
+                        const std::vector<std::string>& blocks = {"nees_position", "nees_velocity", "nees_attitude"}) {
   const auto& L = st.layout();
-  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_position")), 0.85);
-  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_velocity")), 0.85);
-  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_attitude")), 0.85);
+  for (const std::string& b : blocks) EXPECT_GE(st.nees_inside_share(L.nees_index(b)), 0.85) << b;
   const double m = st.overall_mean_nis();
   const auto all = st.nis_count().sum();
   const auto bounds = analysis::chi2_interval(static_cast<double>(all) * L.nis_dof, 0.999);
@@ -153,15 +152,7 @@ TEST(Satellites, TightCouplingWithThreeSatellitesBeatsLooseCoupling) {
   // start the attitude ANEES is inside at 66% of epochs for the tight filter
   // and at 80% for the loose one in open sky (400 trials each): a start-up
   // transient of the scenario, not of the coupling (left to issue 31).
-  const auto& st = *tight.r.stats;
-  const auto& L = st.layout();
-  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_position")), 0.85);
-  EXPECT_GE(st.nees_inside_share(L.nees_index("nees_velocity")), 0.85);
-  const double m = st.overall_mean_nis();
-  const auto all = st.nis_count().sum();
-  const auto bounds = analysis::chi2_interval(static_cast<double>(all) * L.nis_dof, 0.999);
-  EXPECT_GT(m, bounds.lower / static_cast<double>(all));
-  EXPECT_LT(m, bounds.upper / static_cast<double>(all));
+  expect_passes_gate(*tight.r.stats, {"nees_position", "nees_velocity"});
 }
 
 TEST(Satellites, ConstantPerSatelliteErrorsMakeTheLooseFilterOverconfident) {
