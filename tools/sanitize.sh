@@ -34,7 +34,9 @@ EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|Covariance\.MismatchedFilterAgreesW
 # two give the same bits (Engine.SimdPathDoesNotChangeABit, skipped here).
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAVMC_SANITIZE=ON \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG -DNAVMC_NO_DISPATCH" >/dev/null
+build_start=$(date +%s)
 cmake --build "$BUILD_DIR" -j "$(nproc)"
+echo "sanitize: $BUILD_DIR built in $(( $(date +%s) - build_start )) s" >&2
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:halt_on_error=1:strict_string_checks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 start=$(date +%s)
