@@ -6,9 +6,10 @@
 NAVMC_LAUNCHER=""
 if command -v ccache >/dev/null 2>&1 && [ -z "${NAVMC_NO_CCACHE:-}" ]; then
   CCACHE_BASEDIR="$(pwd)"
-  # The precompiled headers (cmake/Precompiled.cmake): ccache caches the units
-  # that use them only with this sloppiness (ccache manual, "Precompiled headers").
-  CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
-  export CCACHE_BASEDIR CCACHE_SLOPPINESS
-  NAVMC_LAUNCHER="-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
+  export CCACHE_BASEDIR
+  # Without the precompiled headers (cmake/Precompiled.cmake): GCC's .gch files
+  # are not reproducible (two builds of the same header differ), so every unit
+  # that uses one would miss the cache in the other build directory; the MPI
+  # build would compile everything again instead of the 2 rooms that differ.
+  NAVMC_LAUNCHER="-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DNAVMC_PCH=OFF"
 fi
