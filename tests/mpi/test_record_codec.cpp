@@ -22,7 +22,8 @@ namespace {
 std::string source(const std::string& f) { return std::string(NAVMC_SOURCE_DIR) + "/" + f; }
 
 bool same_bits(const double* a, const double* b, Eigen::Index n) {
-  return std::memcmp(a, b, static_cast<std::size_t>(n) * sizeof(double)) == 0;
+  // An empty block may have no storage (null data()): memcmp needs non-null pointers.
+  return n == 0 || std::memcmp(a, b, static_cast<std::size_t>(n) * sizeof(double)) == 0;
 }
 
 void expect_same(const analysis::TrialRecord& a, const analysis::TrialRecord& b) {
