@@ -346,17 +346,8 @@ bool InsGnssFilter<N>::healthy() const {
 
 // The kernels whose instances the headers declare extern (error_model.hpp,
 // kalman.hpp), defined in the filter's unit of capacity N (nav/CMakeLists.txt).
-#define NAVMC_FILTER_KERNELS(N)                                                                                 \
-  namespace navmc::nav {                                                                                        \
-  template void structured_predict<N>(SquareMatrix<N>&, Eigen::Matrix<double, N, 1>*, const ErrorDynamicsBlocks<N>&, \
-                                      const NoiseDensityBlocks<N>&, double, Discretization);                    \
-  template KalmanUpdateResult<N, 1> scalar_joseph_update<N>(Eigen::Matrix<double, N, 1>&, Eigen::Matrix<double, N, N>&, \
-                                                            double, const Eigen::Matrix<double, 1, N>&, double, double, \
-                                                            int);                                               \
-  template KalmanUpdateResult<N, 3> joseph_update<N, 3>(Eigen::Matrix<double, N, 1>&, Eigen::Matrix<double, N, N>&,   \
-                                                        const Eigen::Matrix<double, 3, 1>&, const Eigen::Matrix<double, 3, N>&, \
-                                                        const Eigen::Matrix<double, 3, 3>&, double, int);      \
-  template KalmanUpdateResult<N, 6> joseph_update<N, 6>(Eigen::Matrix<double, N, 1>&, Eigen::Matrix<double, N, N>&,   \
-                                                        const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, N>&, \
-                                                        const Eigen::Matrix<double, 6, 6>&, double, int);      \
+#define NAVMC_FILTER_KERNELS(N)          \
+  namespace navmc::nav {                 \
+  NAVMC_STRUCTURED_PREDICT_INSTANCE(, N) \
+  NAVMC_KALMAN_INSTANCE(, N)             \
   }

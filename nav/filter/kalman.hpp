@@ -298,18 +298,19 @@ KalmanUpdateResult<N, 1> scalar_joseph_update(Eigen::Matrix<double, N, 1>& x, Ei
 // position-velocity fix), at each capacity compiled once, in the filter's own
 // unit (NAVMC_FILTER_KERNELS in ins_gnss_filter_impl.hpp); other units call
 // those instances.
-#define NAVMC_KALMAN_EXTERN_M(N, M)                                                                             \
-  extern template KalmanUpdateResult<N, M> joseph_update<N, M>(                                                 \
+// PREFIX: `extern` here, empty in the filter's unit (the definition).
+#define NAVMC_KALMAN_INSTANCE_M(PREFIX, N, M)                                                                   \
+  PREFIX template KalmanUpdateResult<N, M> joseph_update<N, M>(                                                 \
       Eigen::Matrix<double, N, 1>&, Eigen::Matrix<double, N, N>&, const Eigen::Matrix<double, M, 1>&,            \
       const Eigen::Matrix<double, M, N>&, const Eigen::Matrix<double, M, M>&, double, int);
-#define NAVMC_KALMAN_EXTERN(N)                                                                                  \
-  extern template KalmanUpdateResult<N, 1> scalar_joseph_update<N>(                                             \
+#define NAVMC_KALMAN_INSTANCE(PREFIX, N)                                                                        \
+  PREFIX template KalmanUpdateResult<N, 1> scalar_joseph_update<N>(                                             \
       Eigen::Matrix<double, N, 1>&, Eigen::Matrix<double, N, N>&, double, const Eigen::Matrix<double, 1, N>&, double, \
       double, int);                                                                                             \
-  NAVMC_KALMAN_EXTERN_M(N, 3)                                                                                   \
-  NAVMC_KALMAN_EXTERN_M(N, 6)
+  NAVMC_KALMAN_INSTANCE_M(PREFIX, N, 3)                                                                         \
+  NAVMC_KALMAN_INSTANCE_M(PREFIX, N, 6)
+#define NAVMC_KALMAN_EXTERN(N) NAVMC_KALMAN_INSTANCE(extern, N)
 NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_KALMAN_EXTERN)
 #undef NAVMC_KALMAN_EXTERN
-#undef NAVMC_KALMAN_EXTERN_M
 
 }  // namespace navmc::nav

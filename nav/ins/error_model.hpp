@@ -663,10 +663,12 @@ NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_ERROR_MODEL_EXTERN)
 // the filter's own unit (NAVMC_FILTER_KERNELS in ins_gnss_filter_impl.hpp):
 // every other unit (the tests, the engine) calls that instance instead of
 // compiling the kernel (baseline and AVX2) again.
-#define NAVMC_STRUCTURED_PREDICT_EXTERN(N)                                                                    \
-  extern template void structured_predict<N>(SquareMatrix<N>&, Eigen::Matrix<double, N, 1>*,                \
+// PREFIX: `extern` here, empty in the filter's unit (the definition).
+#define NAVMC_STRUCTURED_PREDICT_INSTANCE(PREFIX, N)                                                          \
+  PREFIX template void structured_predict<N>(SquareMatrix<N>&, Eigen::Matrix<double, N, 1>*,                 \
                                              const ErrorDynamicsBlocks<N>&, const NoiseDensityBlocks<N>&, double, \
                                              Discretization);
+#define NAVMC_STRUCTURED_PREDICT_EXTERN(N) NAVMC_STRUCTURED_PREDICT_INSTANCE(extern, N)
 NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_STRUCTURED_PREDICT_EXTERN)
 #undef NAVMC_STRUCTURED_PREDICT_EXTERN
 
