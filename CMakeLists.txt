@@ -29,6 +29,12 @@ target_compile_options(navmc_options INTERFACE -Wall -Wextra -Wpedantic)
 if(NAVMC_NATIVE)
   target_compile_options(navmc_options INTERFACE -march=native)
 endif()
+# GCC's garbage collector collects later (a larger heap before the first
+# collection and between them): the objects are byte-identical, each unit
+# compiles 6-12% faster for 10-17% more compiler memory (1.25 GB at most per
+# job). Measured 2026-12-22, GCC 12, docs/PERFORMANCE.md "Build time".
+target_compile_options(navmc_options INTERFACE
+  "$<$<CXX_COMPILER_ID:GNU>:--param=ggc-min-expand=100;--param=ggc-min-heapsize=1048576>")
 if(NAVMC_SANITIZE)
   target_compile_options(navmc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(navmc_options INTERFACE -fsanitize=address,undefined)

@@ -39,7 +39,7 @@ navmc_test(test_nav_core SOURCES nav/test_rotation.cpp nav/test_earth.cpp nav/te
 # The navigation filter layer (nav/ins error model, nav/gnss, nav/filter).
 navmc_test(test_nav_filter
   SOURCES nav/test_error_model.cpp nav/test_kalman.cpp nav/test_filter.cpp nav/test_fast_paths.cpp
-          nav/test_layout_fit.cpp
+          nav/test_layout_fit.cpp support/eigenvalues.cpp
   LIBS navmc::nav)
 
 # ---- sim/: truth and sensors

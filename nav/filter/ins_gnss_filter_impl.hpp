@@ -74,8 +74,8 @@ InsGnssFilter<N>::InsGnssFilter(const FilterConfig& config, const NavState& init
     P_.bottomRows(N - n).setZero();
     P_.bottomRightCorner(N - n, N - n).setIdentity();
   }
-  if (Eigen::LLT<Covariance>(P_).info() != Eigen::Success)
-    throw std::invalid_argument("InsGnssFilter: P0 must be positive definite");
+  Covariance L;
+  if (!cholesky<N>(P_, L)) throw std::invalid_argument("InsGnssFilter: P0 must be positive definite");
   refresh_sensor_correction();
   block_.reset();
 }
@@ -339,7 +339,8 @@ template <int N>
 bool InsGnssFilter<N>::healthy() const {
   if (!P_.allFinite() || !x_.allFinite() || !detail::finite_state(ins_)) return false;
   if (!detail::symmetric(P_, 1e-9)) return false;
-  return Eigen::LLT<Covariance>(P_).info() == Eigen::Success;
+  Covariance L;
+  return cholesky<N>(P_, L);  // positive pivots, Eigen::LLT's criterion
 }
 
 }  // namespace navmc::nav

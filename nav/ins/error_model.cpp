@@ -218,4 +218,109 @@ ImuErrorEstimate propagate_applied_estimate(const ImuErrorEstimate& applied, con
 NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_ERROR_MODEL_INSTANTIATE)
 #undef NAVMC_ERROR_MODEL_INSTANTIATE
 
+// ---------------------------------------------------------------------------
+// Dense discretization (the reference forms; error_model.hpp)
+
+namespace {
+
+// Bounded storage: run-time size, fixed maximum, no heap.
+using DenseN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStateCapacity, kMaxStateCapacity>;
+using Dense2N = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 * kMaxStateCapacity, 2 * kMaxStateCapacity>;
+
+void require_square(Eigen::Index rows, Eigen::Index cols, Eigen::Index max, const char* what) {
+  if (rows != cols || rows < 1 || rows > max)
+    throw std::invalid_argument(std::string(what) + ": a square matrix of 1 to " + std::to_string(max) +
+                                " rows is required, got " + std::to_string(rows) + " x " + std::to_string(cols));
+}
+
+double norm_1(const Dense2N& A) { return A.cwiseAbs().colwise().sum().maxCoeff(); }
+
+// exp(A) in place, A square of at most 2 kMaxStateCapacity rows.
+void expm_in_place(Dense2N& E) {
+  const Eigen::Index m = E.rows();
+  const double norm = norm_1(E);  // ||A||_1
+  int s = 0;
+  if (norm > 0.5) {
+    int e = 0;
+    std::frexp(norm / 0.5, &e);  // norm / 0.5 = m 2^e, m in [0.5, 1)
+    s = e;
+  }
+  const Dense2N X = E * std::ldexp(1.0, -s);
+  E = Dense2N::Identity(m, m) + X;
+  Dense2N term = X;
+  Dense2N next(m, m);
+  for (int k = 2; k <= 30; ++k) {
+    next.noalias() = term * X;
+    term = next / static_cast<double>(k);
+    E += term;
+    if (norm_1(term) <= 1e-17 * norm_1(E)) break;
+  }
+  for (int i = 0; i < s; ++i) {
+    next.noalias() = E * E;
+    E = next;
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+void expm(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> E) {
+  require_square(A.rows(), A.cols(), 2 * kMaxStateCapacity, "expm");
+  Dense2N B = A;
+  expm_in_place(B);
+  E = B;
+}
+
+void van_loan(Eigen::Ref<const Eigen::MatrixXd> F, Eigen::Ref<const Eigen::MatrixXd> Qc, double dt,
+              Eigen::Ref<Eigen::MatrixXd> Phi, Eigen::Ref<Eigen::MatrixXd> Q) {
+  require_square(F.rows(), F.cols(), kMaxStateCapacity, "van_loan");
+  const Eigen::Index n = F.rows();
+  Dense2N B = Dense2N::Zero(2 * n, 2 * n);
+  B.topLeftCorner(n, n) = -F * dt;
+  B.topRightCorner(n, n) = Qc * dt;
+  B.bottomRightCorner(n, n) = F.transpose() * dt;
+  expm_in_place(B);
+  const DenseN P = B.bottomRightCorner(n, n).transpose();
+  const DenseN B12 = B.topRightCorner(n, n);
+  DenseN PB(n, n);
+  PB.noalias() = P * B12;
+  Phi = P;
+  Q = PB.selfadjointView<Eigen::Upper>();
+}
+
+void trapezoidal_noise(Eigen::Ref<const Eigen::MatrixXd> Phi, Eigen::Ref<const Eigen::MatrixXd> Qc, double dt,
+                       Eigen::Ref<Eigen::MatrixXd> Q) {
+  require_square(Phi.rows(), Phi.cols(), kMaxStateCapacity, "trapezoidal_noise");
+  const DenseN P = Phi, C = Qc;
+  DenseN PC(P.rows(), P.rows()), R(P.rows(), P.rows());
+  PC.noalias() = P * C;
+  R.noalias() = PC * P.transpose();
+  R += C;
+  R *= 0.5 * dt;
+  Q = R;
+}
+
+void discretize(Eigen::Ref<const Eigen::MatrixXd> F, Eigen::Ref<const Eigen::MatrixXd> Qc, double dt,
+                Discretization method, Eigen::Ref<Eigen::MatrixXd> Phi, Eigen::Ref<Eigen::MatrixXd> Q) {
+  if (method == Discretization::van_loan) return van_loan(F, Qc, dt, Phi, Q);
+  require_square(F.rows(), F.cols(), kMaxStateCapacity, "discretize");
+  const Eigen::Index n = F.rows();
+  if (method == Discretization::first_order) {
+    Phi = DenseN::Identity(n, n) + F * dt;  // seed (27)
+    Q = Qc * dt;                            // seed (28)
+    return;
+  }
+  // trapezoidal
+  const DenseN Fdt = F * dt;
+  DenseN F2(n, n);
+  F2.noalias() = Fdt * Fdt;
+  DenseN P = DenseN::Identity(n, n) + Fdt;
+  P += 0.5 * F2;  // second-order Taylor of exp(F dt)
+  Phi = P;
+  trapezoidal_noise(P, Qc, dt, Q);  // seed (29)
+}
+
+}  // namespace detail
+
 }  // namespace navmc::nav

@@ -300,32 +300,32 @@ struct DiscreteModel {
   SquareMatrix<N> Q;    // discrete process-noise covariance over dt
 };
 
-/// exp(A) for a fixed-size matrix: scaling and squaring with a Taylor series
-/// (||A / 2^s||_1 <= 1/2, terms until they fall below 1e-17 of the sum, at
-/// most 30: truncation below double rounding). No heap allocation.
+// The dense forms below are the reference the structured propagation is
+// tested against (and the exact Van Loan option of the filter). Each is one
+// function for every size, in error_model.cpp, on bounded storage (no heap,
+// sizes up to kMaxStateCapacity states, 2 kMaxStateCapacity for exp): their
+// fixed-size instances cost GCC 12 about 5 s of compile time per size in
+// every unit that used them (tests/nav/test_fast_paths.cpp, four sizes: 40 s
+// -> 15 s, 2026-12-22). The templates only check the size at compile time
+// and map their fixed-size arguments.
+namespace detail {
+void expm(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> E);
+void van_loan(Eigen::Ref<const Eigen::MatrixXd> F, Eigen::Ref<const Eigen::MatrixXd> Qc, double dt,
+              Eigen::Ref<Eigen::MatrixXd> Phi, Eigen::Ref<Eigen::MatrixXd> Q);
+void trapezoidal_noise(Eigen::Ref<const Eigen::MatrixXd> Phi, Eigen::Ref<const Eigen::MatrixXd> Qc, double dt,
+                       Eigen::Ref<Eigen::MatrixXd> Q);
+void discretize(Eigen::Ref<const Eigen::MatrixXd> F, Eigen::Ref<const Eigen::MatrixXd> Qc, double dt,
+                Discretization method, Eigen::Ref<Eigen::MatrixXd> Phi, Eigen::Ref<Eigen::MatrixXd> Q);
+}  // namespace detail
+
+/// exp(A): scaling and squaring with a Taylor series (||A / 2^s||_1 <= 1/2,
+/// terms until they fall below 1e-17 of the sum, at most 30: truncation
+/// below double rounding). No heap allocation.
 template <int M>
 SquareMatrix<M> expm(const SquareMatrix<M>& A) {
-  const double norm = A.cwiseAbs().colwise().sum().maxCoeff();  // ||A||_1
-  int s = 0;
-  if (norm > 0.5) {
-    int e = 0;
-    std::frexp(norm / 0.5, &e);  // norm / 0.5 = m 2^e, m in [0.5, 1)
-    s = e;
-  }
-  const SquareMatrix<M> X = A * std::ldexp(1.0, -s);
-  SquareMatrix<M> E = SquareMatrix<M>::Identity() + X;
-  SquareMatrix<M> term = X;
-  SquareMatrix<M> next;
-  for (int k = 2; k <= 30; ++k) {
-    next.noalias() = term * X;
-    term = next / static_cast<double>(k);
-    E += term;
-    if (term.cwiseAbs().colwise().sum().maxCoeff() <= 1e-17 * E.cwiseAbs().colwise().sum().maxCoeff()) break;
-  }
-  for (int i = 0; i < s; ++i) {
-    next.noalias() = E * E;
-    E = next;
-  }
+  static_assert(M >= 1 && M <= 2 * kMaxStateCapacity, "expm: at most 2 kMaxStateCapacity rows");
+  SquareMatrix<M> E;
+  detail::expm(A, E);
   return E;
 }
 
@@ -333,10 +333,9 @@ SquareMatrix<M> expm(const SquareMatrix<M>& A) {
 /// the noise input, white noise, G constant over dt).
 template <int N>
 SquareMatrix<N> trapezoidal_noise(const SquareMatrix<N>& Phi, const SquareMatrix<N>& Qc, double dt) {
+  static_assert(N >= 1 && N <= kMaxStateCapacity, "trapezoidal_noise: at most kMaxStateCapacity states");
   SquareMatrix<N> Q;
-  Q.noalias() = Phi * Qc * Phi.transpose();
-  Q += Qc;
-  Q *= 0.5 * dt;
+  detail::trapezoidal_noise(Phi, Qc, dt, Q);
   return Q;
 }
 
@@ -344,32 +343,20 @@ SquareMatrix<N> trapezoidal_noise(const SquareMatrix<N>& Phi, const SquareMatrix
 /// Phi = B22^T, Q = Phi B12. Exact for constant F and Qc over dt.
 template <int N>
 DiscreteModel<N> van_loan(const SquareMatrix<N>& F, const SquareMatrix<N>& Qc, double dt) {
-  SquareMatrix<2 * N> A = SquareMatrix<2 * N>::Zero();
-  A.template topLeftCorner<N, N>() = -F * dt;
-  A.template topRightCorner<N, N>() = Qc * dt;
-  A.template bottomRightCorner<N, N>() = F.transpose() * dt;
-  const SquareMatrix<2 * N> B = expm<2 * N>(A);
+  static_assert(N >= 1 && N <= kMaxStateCapacity, "van_loan: at most kMaxStateCapacity states");
   DiscreteModel<N> d;
-  d.Phi = B.template bottomRightCorner<N, N>().transpose();
-  d.Q.noalias() = d.Phi * B.template topRightCorner<N, N>();
-  d.Q = d.Q.template selfadjointView<Eigen::Upper>();
+  detail::van_loan(F, Qc, dt, d.Phi, d.Q);
   return d;
 }
 
-/// Phi and Q over dt for constant F and Qc by the chosen method.
+/// Phi and Q over dt for constant F and Qc by the chosen method: first order
+/// Phi = I + F dt (seed (27)), Q = Qc dt (seed (28)); trapezoidal Phi = I +
+/// F dt + (F dt)^2 / 2 with Q of seed (29); or Van Loan.
 template <int N>
 DiscreteModel<N> discretize(const SquareMatrix<N>& F, const SquareMatrix<N>& Qc, double dt, Discretization method) {
-  if (method == Discretization::van_loan) return van_loan<N>(F, Qc, dt);
+  static_assert(N >= 1 && N <= kMaxStateCapacity, "discretize: at most kMaxStateCapacity states");
   DiscreteModel<N> d;
-  if (method == Discretization::first_order) {
-    d.Phi = SquareMatrix<N>::Identity() + F * dt;  // seed (27)
-    d.Q = Qc * dt;                                 // seed (28)
-  } else {                                         // trapezoidal
-    const SquareMatrix<N> Fdt = F * dt;
-    d.Phi = SquareMatrix<N>::Identity() + Fdt;
-    d.Phi.noalias() += 0.5 * (Fdt * Fdt);        // second-order Taylor of exp(F dt)
-    d.Q = trapezoidal_noise<N>(d.Phi, Qc, dt);   // seed (29)
-  }
+  detail::discretize(F, Qc, dt, method, d.Phi, d.Q);
   return d;
 }
 

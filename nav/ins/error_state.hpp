@@ -187,8 +187,12 @@ constexpr StateLayout standard_layout(int N) {
 /// exceeded. THE list (cmake/StateSizes.cmake reads this line): each
 /// capacity is one instantiation of the filter and one of the trial. 15, 48
 /// and 51 are the plain 15-state filter, the shipped default (39 estimated +
-/// 9 considered) and the default with the 3 land-vehicle states.
-#define NAVMC_FOR_EACH_STATE_CAPACITY(X) X(15) X(21) X(33) X(42) X(48) X(51)
+/// 9 considered) and the default with the 3 land-vehicle states; 21 and 33
+/// the scale-factor and cross-coupling filters (and the tight and vehicle
+/// filters of 17, 18 and 23 states). The 36- to 45-state layouts run in 48:
+/// a capacity of 42 cost 30 CPU-s of every build for no shipped scenario
+/// (docs/PERFORMANCE.md, "Build time").
+#define NAVMC_FOR_EACH_STATE_CAPACITY(X) X(15) X(21) X(33) X(48) X(51)
 #define NAVMC_STATE_CAPACITY_ITEM(N) N,
 inline constexpr int kStateCapacities[] = {NAVMC_FOR_EACH_STATE_CAPACITY(NAVMC_STATE_CAPACITY_ITEM)};
 #undef NAVMC_STATE_CAPACITY_ITEM

@@ -222,10 +222,11 @@ ImuNoiseModel bias_taus() {
   return imu;
 }
 
-// F of layout L against the numerical Jacobian of the mechanization, in every case.
+// F of layout L against the numerical Jacobian of the mechanization, in every
+// case; a layout smaller than the capacity N compares its own blocks.
 template <int N>
 void check_F_all_cases(const StateLayout& L, const std::string& name) {
-  ASSERT_EQ(L.size, N);
+  ASSERT_LE(L.size, N);
   ASSERT_EQ(L.considered(), 0);  // the numerical truth feeds back every state (add_sensor_states)
   double worst = 0.0;
   const ImuNoiseModel imu = bias_taus();
@@ -248,7 +249,7 @@ TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization15) { check_F_all_cas
 TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization21) { check_F_all_cases<21>(standard_layout(21), "N=21"); }
 TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanization33) { check_F_all_cases<33>(standard_layout(33), "N=33"); }
 TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanizationGSensitivity42) {
-  check_F_all_cases<42>(state_layout(StateSet::g_sensitivity), "N=42 g_sensitivity");
+  check_F_all_cases<48>(state_layout(StateSet::g_sensitivity), "42 states in capacity 48: g_sensitivity");
 }
 TEST(ErrorDynamics, MatchesNumericalJacobianOfMechanizationGaussMarkov21) {
   check_F_all_cases<21>(state_layout(StateSet::biases, true), "N=21 biases+gauss_markov");
@@ -277,8 +278,8 @@ TEST(ErrorDynamics, ConsiderLayoutHasTheFOfTheEstimatedTerms) {
   const LinearizationPoint p =
       linearization_point(c.est, correct_increment(meas, c.applied, 1.0), 1.0, sensor_correction_matrix(c.applied.M_a),
                           sensor_correction_matrix(c.applied.M_g));
-  EXPECT_EQ(error_dynamics<42>(p, bias_taus(), GravityGradient::full, Lc),
-            error_dynamics<42>(p, bias_taus(), GravityGradient::full, Le));
+  EXPECT_EQ(error_dynamics<48>(p, bias_taus(), GravityGradient::full, Lc),
+            error_dynamics<48>(p, bias_taus(), GravityGradient::full, Le));
   // With estimated scale factors, considered cross-couplings follow them.
   const StateLayout L2 = state_layout(StateSet::scale_factors, true, kCrossCouplingTerms);
   EXPECT_EQ(L2.size, 39);
@@ -382,11 +383,11 @@ TEST(ErrorDynamics, GaussMarkovAndRandomWalkSensorBlocks) {
   p.r_eb_e = geodetic_to_ecef({0.3, 0.2, 0.0});
   const ImuNoiseModel imu = bias_taus();
   const StateLayout L = state_layout(StateSet::cross_couplings, true);
-  const SquareMatrix<42> F = error_dynamics<42>(p, imu, GravityGradient::full, L);  // 39 states, capacity 42
+  const SquareMatrix<48> F = error_dynamics<48>(p, imu, GravityGradient::full, L);  // 39 states, capacity 48
   EXPECT_EQ(Matrix3d(F.block<3, 3>(L.gma, L.gma)), Matrix3d((-1.0 / 300.0) * Matrix3d::Identity()));
   EXPECT_EQ(Matrix3d(F.block<3, 3>(L.gmg, L.gmg)), Matrix3d((-1.0 / 600.0) * Matrix3d::Identity()));
   // The bias states beside them are random constants / random walks.
-  EXPECT_NEAR(F.bottomRows<42 - 9>().norm(), std::sqrt(3.0 / (300.0 * 300.0) + 3.0 / (600.0 * 600.0)), 1e-18);
+  EXPECT_NEAR(F.bottomRows<48 - 9>().norm(), std::sqrt(3.0 / (300.0 * 300.0) + 3.0 / (600.0 * 600.0)), 1e-18);
   // The Gauss-Markov states enter the navigation errors exactly as the bias does.
   EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::vel, L.gma)), Matrix3d(F.block<3, 3>(ix::vel, ix::ba)));
   EXPECT_EQ(Matrix3d(F.block<3, 3>(ix::att, L.gmg)), Matrix3d(F.block<3, 3>(ix::att, ix::bg)));
@@ -503,7 +504,7 @@ TEST(NoiseDensity, BlocksAndGaussMarkovDrivingPsd) {
   const Matrix3d C = euler_to_dcm(Vector3d(0.1, 0.2, 0.3));
   imu.accel_bias_psd = Vector3d::Constant(3e-9);
   const StateLayout L = state_layout(StateSet::cross_couplings, true);
-  const SquareMatrix<42> Qc = noise_density<42>(C, Matrix3d::Identity(), Matrix3d::Identity(), imu, L);  // 39 states
+  const SquareMatrix<48> Qc = noise_density<48>(C, Matrix3d::Identity(), Matrix3d::Identity(), imu, L);  // 39 states
   // Isotropic gyro noise: C n^2 I C^T = n^2 I (seed (28)).
   EXPECT_LT((Qc.block<3, 3>(ix::att, ix::att) - 1e-10 * Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-24);
   const Matrix3d Qv = C * Vector3d(1e-6, 4e-6, 9e-6).asDiagonal() * C.transpose();

@@ -1,6 +1,6 @@
 // The fast paths of the hot loop against the reference forms they replace:
 // the structured covariance propagation (error_model.hpp) against dense
-// discretize() + predict_covariance(), and the mechanization's series /
+// discretize() and P <- Phi P Phi^T + Q written out here, and the mechanization's series /
 // structured arithmetic against earth_rotation(), exp_so3(), average_attitude().
 // Both are the same equations; the tolerances are rounding (a few 1e-16
 // relative), so any algebraic slip or a truncated series shows at once.
@@ -24,21 +24,21 @@ namespace {
 using units::deg;
 
 // A full, well-conditioned covariance with correlations everywhere:
-// P = D (B B^T / N + I / 2) D, B with entries in [-1, 1] from a fixed formula,
-// D the typical sigmas of each block.
-template <int N>
-SquareMatrix<N> test_covariance() {
-  SquareMatrix<N> B;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) B(i, j) = std::sin(1.0 + 3.7 * i + 1.3 * j * j);
-  Eigen::Matrix<double, N, 1> d;
-  for (int i = 0; i < N; ++i) {
+// P = D (B B^T / n + I / 2) D, B with entries in [-1, 1] from a fixed formula,
+// D the typical sigmas of each block. The test's own matrices are dynamic
+// (one instantiation of Eigen's products for every capacity).
+Eigen::MatrixXd test_covariance(int n) {
+  Eigen::MatrixXd B(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) B(i, j) = std::sin(1.0 + 3.7 * i + 1.3 * j * j);
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) {
     const double s[] = {1e-3, 0.1, 3.0, 1e-3, 1e-5};  // att, vel, pos, accel bias, gyro bias
     d(i) = i < 15 ? s[i / 3] : 1e-4;                  // scale factors, cross-couplings
   }
-  SquareMatrix<N> M = B * B.transpose() / N + 0.5 * SquareMatrix<N>::Identity();
-  const SquareMatrix<N> P = d.asDiagonal() * M * d.asDiagonal();
-  return P.template selfadjointView<Eigen::Upper>();  // exactly symmetric
+  const Eigen::MatrixXd M = B * B.transpose() / n + 0.5 * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd P = d.asDiagonal() * M * d.asDiagonal();
+  return P.selfadjointView<Eigen::Upper>();  // exactly symmetric
 }
 
 DynamicsAverages manoeuvring_point() {
@@ -73,10 +73,16 @@ ImuNoiseModel noise() {
   return imu;
 }
 
+// P <- Phi P Phi^T + Q, symmetrized from the upper triangle as
+// predict_covariance() does.
+Eigen::MatrixXd dense_predict(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Q) {
+  const Eigen::MatrixXd R = Phi * P * Phi.transpose() + Q;
+  return R.selfadjointView<Eigen::Upper>();
+}
+
 // max |A_ij - B_ij| / sqrt(B_ii B_jj)
-template <int N>
-double relative_difference(const SquareMatrix<N>& A, const SquareMatrix<N>& B) {
-  const Eigen::Matrix<double, N, 1> sd = B.diagonal().cwiseSqrt();
+double relative_difference(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  const Eigen::VectorXd sd = B.diagonal().cwiseSqrt();
   return ((A - B).array() / (sd * sd.transpose()).array()).abs().maxCoeff();
 }
 
@@ -100,9 +106,10 @@ DiscreteModel<N> dense_reference(const SquareMatrix<N>& F, const SquareMatrix<N>
   if (method == Discretization::first_order) {
     d.Q.template bottomRightCorner<S, S>().diagonal() = qd;
   } else {
-    SquareMatrix<N> Qh = Qc * (0.5 * T);
-    Qh.template bottomRightCorner<S, S>().diagonal() = qd.cwiseQuotient((ps.cwiseAbs2().array() + 1.0).matrix());
-    d.Q = d.Phi * Qh * d.Phi.transpose() + Qh;
+    Eigen::MatrixXd Qh = Qc * (0.5 * T);
+    Qh.bottomRightCorner(S, S).diagonal() = qd.cwiseQuotient((ps.cwiseAbs2().array() + 1.0).matrix());
+    const Eigen::MatrixXd Phi = d.Phi;
+    d.Q = Phi * Qh * Phi.transpose() + Qh;
   }
   return d;
 }
@@ -121,15 +128,15 @@ void check_structured_predict(const StateLayout& L, const std::string& name) {
                                (method == Discretization::first_order ? " first_order" : " trapezoidal");
       // Reference: dense Phi and Q, dense predict.
       const DiscreteModel<N> d = dense_reference<N>(F, Qc, T, method);
-      SquareMatrix<N> P_ref = test_covariance<N>();
-      Eigen::Matrix<double, N, 1> x_ref = P_ref.col(2) / P_ref(2, 2);
-      predict<N>(x_ref, P_ref, d.Phi, d.Q);
+      const Eigen::MatrixXd P0 = test_covariance(N), Phi_d = d.Phi;
+      const Eigen::VectorXd x_ref = Phi_d * (P0.col(2) / P0(2, 2));
+      const Eigen::MatrixXd P_ref = dense_predict(P0, Phi_d, d.Q);
       // Structured.
       EXPECT_LT((dense<N>(structured_transition<N>(Fb, T, method)) - d.Phi).cwiseAbs().maxCoeff(), 1e-15) << what;
-      SquareMatrix<N> P = test_covariance<N>();
+      SquareMatrix<N> P = test_covariance(N);
       Eigen::Matrix<double, N, 1> x = P.col(2) / P(2, 2);
       structured_predict<N>(P, &x, Fb, Qb, T, method);
-      EXPECT_LT(relative_difference<N>(P, P_ref), 1e-13) << what;
+      EXPECT_LT(relative_difference(P, P_ref), 1e-13) << what;
       EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0) << what;
       EXPECT_LT((x - x_ref).norm(), 1e-14 * x_ref.norm()) << what;
     }
@@ -138,12 +145,11 @@ void check_structured_predict(const StateLayout& L, const std::string& name) {
   // the structured congruence loses nothing.
   const DiscreteModel<N> vl = discretize<N>(F, Qc, 1.0, Discretization::van_loan);
   EXPECT_EQ(dense<N>(structured_transition<N>(vl.Phi)), vl.Phi);
-  SquareMatrix<N> P_ref = test_covariance<N>();
-  predict_covariance<N>(P_ref, vl.Phi, vl.Q);
-  SquareMatrix<N> P = test_covariance<N>();
+  const Eigen::MatrixXd P_ref = dense_predict(test_covariance(N), vl.Phi, vl.Q);
+  SquareMatrix<N> P = test_covariance(N);
   structured_congruence<N>(P, structured_transition<N>(vl.Phi));
   P += vl.Q;
-  EXPECT_LT(relative_difference<N>(P, P_ref), 1e-13);
+  EXPECT_LT(relative_difference(P, P_ref), 1e-13);
   // The sensor diagonal of the structured transition is Van Loan's (exact).
   const StructuredTransition<N> Phi = structured_transition<N>(Fb, 1.0, Discretization::first_order);
   for (int i = 0; i < N - 9; ++i) EXPECT_NEAR(Phi.ss(i), vl.Phi(9 + i, 9 + i), 1e-13) << name << " sensor state " << i;  // Van Loan rounding: ~1e-14
@@ -156,7 +162,7 @@ TEST(StructuredPropagation, MatchesDensePredictGaussMarkov21) {
   check_structured_predict<21>(state_layout(StateSet::biases, true), "N=21 biases+gauss_markov");
 }
 TEST(StructuredPropagation, MatchesDensePredictGaussMarkov39) {
-  check_structured_predict<42>(state_layout(StateSet::cross_couplings, true), "39 states in capacity 42: cross_couplings+gauss_markov");
+  check_structured_predict<48>(state_layout(StateSet::cross_couplings, true), "39 states in capacity 48: cross_couplings+gauss_markov");
 }
 
 // The reference mechanization, written with the public reference forms.

@@ -420,7 +420,7 @@ TEST(LandVehicle, JacobiansMatchCentralDifferencesGSensitivity45) {
   check_vehicle_jacobians<48>(state_layout(StateSet::g_sensitivity, false, kNoTerms, false, true));
 }
 TEST(LandVehicle, JacobiansMatchCentralDifferencesCrossCouplingsGaussMarkov42) {
-  check_vehicle_jacobians<42>(state_layout(StateSet::cross_couplings, true, kNoTerms, false, true));
+  check_vehicle_jacobians<48>(state_layout(StateSet::cross_couplings, true, kNoTerms, false, true));
 }
 
 // ---------------------------------------------------------------------------

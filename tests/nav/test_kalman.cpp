@@ -124,8 +124,11 @@ TEST(Kalman, ScalarJosephUpdateEqualsTheDenseJosephForm) {
   // K = P h^T / (h P h^T + r), x+ = x + K (z - h x),
   // P+ = (I - K h) P (I - K h)^T + K r K^T; with the consider rows of K
   // zeroed (Schmidt), where the same formula holds for that gain.
-  constexpr int N = 17;
-  Eigen::Matrix<double, N, N> A;
+  // N is a filter capacity (the instance the filter runs); the reference is
+  // dynamic-size (one instance of Eigen's products).
+  constexpr int N = 21;
+  using Eigen::MatrixXd, Eigen::VectorXd;
+  MatrixXd A(N, N);
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) A(i, j) = std::sin(1.0 + 3.0 * i + 7.0 * j) + (i == j ? 3.0 : 0.0);
   const Eigen::Matrix<double, N, N> P0 = A * A.transpose();
@@ -134,20 +137,22 @@ TEST(Kalman, ScalarJosephUpdateEqualsTheDenseJosephForm) {
   Eigen::Matrix<double, N, 1> x0;
   for (int j = 0; j < N; ++j) x0(j) = 0.1 * std::sin(0.3 * j);
   const double r = 0.7, z = 1.3;
+  const MatrixXd P0d = P0, hd = h;
+  const VectorXd x0d = x0;
   for (const int estimated : {N, N - 4}) {
     Eigen::Matrix<double, N, 1> x = x0;
     Eigen::Matrix<double, N, N> P = P0;
     const auto k = scalar_joseph_update<N>(x, P, z, h, r, 0.0, estimated);
     ASSERT_TRUE(k.accepted);
-    const double S = (h * P0 * h.transpose())(0, 0) + r;
-    Eigen::Matrix<double, N, 1> K = P0 * h.transpose() / S;
+    const double S = (hd * P0d * hd.transpose())(0, 0) + r;
+    VectorXd K = P0d * hd.transpose() / S;
     K.tail(N - estimated).setZero();
-    const double v = z - (h * x0)(0, 0);
-    const Eigen::Matrix<double, N, N> IKh = Eigen::Matrix<double, N, N>::Identity() - K * h;
-    const Eigen::Matrix<double, N, N> P_ref = IKh * P0 * IKh.transpose() + r * K * K.transpose();
+    const double v = z - (hd * x0d)(0, 0);
+    const MatrixXd IKh = MatrixXd::Identity(N, N) - K * hd;
+    const MatrixXd P_ref = IKh * P0d * IKh.transpose() + r * K * K.transpose();
     EXPECT_NEAR(k.nis, v * v / S, 1e-12 * v * v / S);
-    EXPECT_LT((x - (x0 + K * v)).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((P - P_ref).cwiseAbs().maxCoeff(), 1e-11 * P0.cwiseAbs().maxCoeff());
+    EXPECT_LT((VectorXd(x) - (x0d + K * v)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((MatrixXd(P) - P_ref).cwiseAbs().maxCoeff(), 1e-11 * P0.cwiseAbs().maxCoeff());
     EXPECT_EQ(P, P.transpose());
     if (estimated < N) {  // considered states keep their covariance
       EXPECT_EQ((P.bottomRightCorner<4, 4>()), (P0.bottomRightCorner<4, 4>()));
@@ -206,45 +211,52 @@ TEST(Kalman, JosephKeepsCovariancePositiveDefiniteWithIllConditionedR) {
 // Joseph form (I - K H) P (I - K H)^T + K R K^T), to 1e-9 relative; and the
 // closed forms P_ee+ = P_ee - K_e S K_e^T, P_cc+ = P_cc hold.
 TEST(Kalman, SchmidtConsiderUpdateEqualsFullFilterWithConsideredGainRowsZeroed) {
-  constexpr int N = 42, M = 6, E = 15;
-  Eigen::Matrix<double, N, N> A = Eigen::Matrix<double, N, N>::Zero();
+  // N is a filter capacity (the instance the filter runs); the reference is
+  // dynamic-size (one instance of Eigen's products).
+  constexpr int N = 48, M = 6, E = 15;
+  using Eigen::MatrixXd, Eigen::VectorXd;
+  MatrixXd A = MatrixXd::Zero(N, N);
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) A(i, j) = std::sin(1.3 * i + 0.7 * j * j + 0.1);
-  const Eigen::Matrix<double, N, 1> scale = Eigen::Matrix<double, N, 1>::LinSpaced(1e-3, 10.0);
-  Eigen::Matrix<double, N, N> P0 = scale.asDiagonal() * (A * A.transpose() + 0.5 * Eigen::Matrix<double, N, N>::Identity()) *
-                                   scale.asDiagonal();
-  P0 = P0.selfadjointView<Eigen::Upper>();
-  Eigen::Matrix<double, M, N> H;
+  const VectorXd scale = VectorXd::LinSpaced(N, 1e-3, 10.0);
+  MatrixXd P0d = scale.asDiagonal() * (A * A.transpose() + 0.5 * MatrixXd::Identity(N, N)) * scale.asDiagonal();
+  P0d = P0d.selfadjointView<Eigen::Upper>();
+  MatrixXd Hd(M, N);
   for (int i = 0; i < M; ++i)
-    for (int j = 0; j < N; ++j) H(i, j) = std::cos(0.9 * i * j + 0.3 * i + 0.2);
-  Eigen::Matrix<double, M, M> R = Eigen::Matrix<double, M, M>::Identity() * 0.2;
-  R(0, 1) = R(1, 0) = 0.05;
+    for (int j = 0; j < N; ++j) Hd(i, j) = std::cos(0.9 * i * j + 0.3 * i + 0.2);
+  MatrixXd Rd = MatrixXd::Identity(M, M) * 0.2;
+  Rd(0, 1) = Rd(1, 0) = 0.05;
   Eigen::Matrix<double, M, 1> z;
   z << 0.3, -0.2, 0.5, 0.1, -0.4, 0.25;
+  const Eigen::Matrix<double, N, N> P0 = P0d;
+  const Eigen::Matrix<double, M, N> H = Hd;
+  const Eigen::Matrix<double, M, M> R = Rd;
 
   // Reference, dense.
-  const Eigen::Matrix<double, M, M> S = H * P0 * H.transpose() + R;
-  Eigen::Matrix<double, N, M> K = P0 * H.transpose() * S.inverse();
+  const MatrixXd S = Hd * P0d * Hd.transpose() + Rd;
+  MatrixXd K = P0d * Hd.transpose() * S.inverse();
   K.bottomRows(N - E).setZero();
-  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
-  const Eigen::Matrix<double, N, N> P_ref = IKH * P0 * IKH.transpose() + K * R * K.transpose();
-  const Eigen::Matrix<double, N, 1> x_ref = K * z;
+  const MatrixXd IKH = MatrixXd::Identity(N, N) - K * Hd;
+  const MatrixXd P_ref = IKH * P0d * IKH.transpose() + K * Rd * K.transpose();
+  const VectorXd x_ref = K * VectorXd(z);
 
   Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
   Eigen::Matrix<double, N, N> P = P0;
   const auto u = joseph_update<N, M>(x, P, z, H, R, 0.0, E);
   ASSERT_TRUE(u.accepted);
-  const double rel = ((P - P_ref).array().abs() / (P_ref.diagonal().cwiseSqrt() * P_ref.diagonal().cwiseSqrt().transpose()).array()).maxCoeff();
+  const MatrixXd Pd = P;
+  const VectorXd sd = P_ref.diagonal().cwiseSqrt();
+  const double rel = ((Pd - P_ref).array().abs() / (sd * sd.transpose()).array()).maxCoeff();
   EXPECT_LT(rel, 1e-9);
-  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-9 * x_ref.cwiseAbs().maxCoeff());
+  EXPECT_LT((VectorXd(x) - x_ref).cwiseAbs().maxCoeff(), 1e-9 * x_ref.cwiseAbs().maxCoeff());
   EXPECT_EQ(x.tail<N - E>().cwiseAbs().maxCoeff(), 0.0);  // considered states are never updated
   EXPECT_EQ(u.K.bottomRows<N - E>().cwiseAbs().maxCoeff(), 0.0);
   // Closed forms of the Schmidt update.
-  const Eigen::Matrix<double, E, M> Ke = K.topRows<E>();
-  const Eigen::Matrix<double, E, E> Pee = P0.topLeftCorner<E, E>() - Ke * S * Ke.transpose();
-  EXPECT_LT((P.topLeftCorner<E, E>() - Pee).cwiseAbs().maxCoeff(), 1e-9 * Pee.cwiseAbs().maxCoeff());
-  const Eigen::Matrix<double, N - E, N - E> Pcc0 = P0.bottomRightCorner<N - E, N - E>();
-  EXPECT_LT((P.bottomRightCorner<N - E, N - E>() - Pcc0).cwiseAbs().maxCoeff(), 1e-12 * Pcc0.cwiseAbs().maxCoeff());
+  const MatrixXd Ke = K.topRows(E);
+  const MatrixXd Pee = P0d.topLeftCorner(E, E) - Ke * S * Ke.transpose();
+  EXPECT_LT((Pd.topLeftCorner(E, E) - Pee).cwiseAbs().maxCoeff(), 1e-9 * Pee.cwiseAbs().maxCoeff());
+  const MatrixXd Pcc0 = P0d.bottomRightCorner(N - E, N - E);
+  EXPECT_LT((Pd.bottomRightCorner(N - E, N - E) - Pcc0).cwiseAbs().maxCoeff(), 1e-12 * Pcc0.cwiseAbs().maxCoeff());
   // Against the optimal full filter from the same prior: P+(K) = P+(K_opt) +
   // (K - K_opt) S (K - K_opt)^T, and the estimated rows of K are the optimal
   // ones, so the estimated block is the same after one update; the considered
@@ -253,9 +265,10 @@ TEST(Kalman, SchmidtConsiderUpdateEqualsFullFilterWithConsideredGainRowsZeroed) 
   Eigen::Matrix<double, N, 1> x_full = Eigen::Matrix<double, N, 1>::Zero();
   Eigen::Matrix<double, N, N> P_full = P0;
   ASSERT_TRUE((joseph_update<N, M>(x_full, P_full, z, H, R)).accepted);
-  const Eigen::Matrix<double, E, E> Pee_full = P_full.topLeftCorner<E, E>();
-  EXPECT_LT((P.topLeftCorner<E, E>() - Pee_full).cwiseAbs().maxCoeff(), 1e-9 * Pee_full.cwiseAbs().maxCoeff());
-  const Eigen::Matrix<double, N - E, N - E> D = P.bottomRightCorner<N - E, N - E>() - P_full.bottomRightCorner<N - E, N - E>();
+  const MatrixXd Pf = P_full;
+  const MatrixXd Pee_full = Pf.topLeftCorner(E, E);
+  EXPECT_LT((Pd.topLeftCorner(E, E) - Pee_full).cwiseAbs().maxCoeff(), 1e-9 * Pee_full.cwiseAbs().maxCoeff());
+  const MatrixXd D = Pd.bottomRightCorner(N - E, N - E) - Pf.bottomRightCorner(N - E, N - E);
   EXPECT_GT(D.trace(), 0.0);
   EXPECT_GE(test::symmetric_eigenvalues(D).minCoeff(), -1e-9 * D.norm());
 }

@@ -45,7 +45,7 @@ TEST(LayoutFit, ModelFunctionsRejectALayoutLargerThanTheirCapacity) {
   EXPECT_THROW(error_dynamics<15>(avg, imu, GravityGradient::full, kBig), std::invalid_argument);
   EXPECT_THROW(error_dynamics<33>(p, imu, GravityGradient::full, kBig), std::invalid_argument);
   EXPECT_THROW(error_dynamics_blocks<21>(avg, imu, GravityGradient::full, kBig), std::invalid_argument);
-  EXPECT_THROW(noise_density<42>(I, I, I, imu, kBig), std::invalid_argument);
+  EXPECT_THROW(noise_density<33>(I, I, I, imu, kBig), std::invalid_argument);
   EXPECT_THROW(noise_density_blocks<48>(I, I, I, imu, kBig), std::invalid_argument);
   // ... and take it in a capacity that holds it.
   EXPECT_NO_THROW(error_dynamics<51>(avg, imu, GravityGradient::full, kBig));
@@ -72,7 +72,7 @@ TEST(LayoutFit, MeasurementRowsRejectALayoutLargerThanTheirCapacity) {
   const StateLayout loose = state_layout(StateSet::biases);
   EXPECT_THROW(VehicleRows<21>(s, w, f, I, l, I, loose), std::invalid_argument);
   EXPECT_THROW(TightlyCoupledRows<21>(s, w, f, I, l, loose), std::invalid_argument);
-  EXPECT_NO_THROW(TightlyCoupledRows<42>(s, w, f, I, l, kTight));
+  EXPECT_NO_THROW(TightlyCoupledRows<48>(s, w, f, I, l, kTight));
 }
 
 TEST(LayoutFit, FilterRejectsAConfigLargerThanItsCapacityAndPadsASmallerOne) {
