@@ -621,6 +621,26 @@ def _top_sources(parts, sources, k, n=7):
     return order[:n], order[n:]
 
 
+def budget_ylim(curves, fall=0.1, margin=1.2):
+    """Upper y-limit of a budget panel that keeps the whole run readable: the
+    initial transient (the epochs before the largest curve first falls to
+    `fall` of its first value: the prior heading variance until the motion
+    makes heading observable) is left out of the scale; an outage's growth
+    later in the run is not. Returns (top, peak): top is `margin` times the
+    largest value after the transient, peak the clipped maximum of the
+    transient (None when nothing is clipped)."""
+    upper = np.max(np.vstack([np.asarray(c, dtype=float) for c in curves]), axis=0)
+    upper = np.where(np.isfinite(upper), upper, 0.0)
+    if upper.size == 0 or upper.max() <= 0:
+        return None, None
+    fell = np.nonzero(upper <= fall * upper[0])[0] if upper[0] > 0 else np.array([], dtype=int)
+    if fell.size == 0 or upper[fell[0]:].max() <= 0:
+        return margin * float(upper.max()), None
+    top = margin * float(upper[fell[0]:].max())
+    peak = float(upper[:fell[0]].max())
+    return top, (peak if peak > top else None)
+
+
 def plot_budget(f, outdir, title, written):
     t_raw = np.asarray(f["time"][...], dtype=float)
     t, tlabel, tscale = time_axis(t_raw)
@@ -648,6 +668,12 @@ def plot_budget(f, outdir, title, written):
         ax.stackplot(t, *stack, labels=labels, alpha=0.85)
         filt = np.sum(np.asarray(f["covariance"][q]["filter"][...], dtype=float)[:, comps] ** 2, axis=1)
         ax.plot(t, filt * scale * scale, "k--", lw=1.2, label="filter's own variance")
+        top, peak = budget_ylim([np.sum(stack, axis=0), filt * scale * scale])
+        if top is not None:
+            ax.set_ylim(0.0, top)
+        if peak is not None:
+            ax.text(0.99, 0.97, f"clipped: peak {peak:.3g} {unit}$^2$", transform=ax.transAxes,
+                    ha="right", va="top", fontsize=7)
         shade_outages(ax, outages, tscale)
         ax.set_ylabel(f"{label} variance [{unit}$^2$]")
         ax.legend(fontsize=7, loc="upper left", ncol=2)

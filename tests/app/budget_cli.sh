@@ -152,6 +152,25 @@ check "--method typo: exit 2, one line" sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$W/
 
 "$NAVMC" plot "$W/b.h5" -o "$W/plots" >"$W/pout" 2>&1
 check "navmc plot draws the stacked budget and the bars" [ -s "$W/plots/budget_time.png" -a -s "$W/plots/budget_bars.png" ]
+# The panels' scale (issue 30): a prior variance 1e4 times the rest of the run
+# for its first 10 of 600 s is clipped and named, and the rest of the run
+# fills the panel (the limit within 1.2x of its largest later value); an
+# outage's growth in mid-run (1e4 times the rest) is never clipped.
+check "budget panels: the initial transient is clipped, an outage is not" \
+  "$PY" - "$SRC/analysis/plot" <<'PYEOF'
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from navmc_plot import budget_ylim
+t = np.linspace(0.0, 600.0, 601)
+run = 1e-4 * (1.0 + 0.5 * np.sin(t / 50.0))
+spike = np.where(t < 10.0, 1.0, run)
+outage = run + np.where((t > 200.0) & (t < 320.0), 1.0, 0.0)
+top, peak = budget_ylim([spike, 0.8 * run])
+top2, peak2 = budget_ylim([outage])
+print("    transient: top %.3g, peak %s; outage: top %.3g, peak %s" % (top, peak, top2, peak2))
+sys.exit(not (peak == 1.0 and run.max() <= top <= 1.2 * run.max() and peak2 is None and top2 >= outage.max()))
+PYEOF
 
 [ $fail -eq 0 ] && echo "budget_cli: all passed"
 exit $fail
