@@ -209,6 +209,20 @@ class InsGnssFilter {
   const Eigen::Matrix<double, N, 6>& last_gain() const { return K_; }
   const Eigen::Matrix<double, 6, N>& last_measurement_matrix() const { return H_; }
   int last_update_dim() const { return last_dim_; }
+  /// Observer of the scalar rows (the land-vehicle aids, the pseudoranges and
+  /// range rates of tight coupling): called once per row, in order, after
+  /// that row's update, with the gain it applied (zero when gated out or
+  /// when S was not positive), the row of H and its variance r. Row i's gain
+  /// is computed with the covariance the rows before it left, so applying
+  /// the rows one by one to a linear error model reproduces the filter's
+  /// sequential update. A plain function and a context (no virtual call);
+  /// off (row == nullptr) by default. For covariance analysis (engine/covariance.cpp).
+  struct RowObserver {
+    void (*row)(void* context, const StateVector& K, const Eigen::Matrix<double, 1, N>& h, double r,
+                bool accepted) = nullptr;
+    void* context = nullptr;
+  };
+  void set_row_observer(RowObserver observer) { row_observer_ = observer; }
   /// P symmetric (to 1e-9 of its largest element), positive definite (LLT),
   /// and P, x and the INS state all finite.
   bool healthy() const;
@@ -240,6 +254,7 @@ class InsGnssFilter {
   Eigen::Matrix<double, N, 6> K_ = Eigen::Matrix<double, N, 6>::Zero();  // last gain (first last_dim_ columns)
   Eigen::Matrix<double, 6, N> H_ = Eigen::Matrix<double, 6, N>::Zero();  // last H (first last_dim_ rows)
   int last_dim_ = 0;
+  RowObserver row_observer_;
   int rejected_updates_ = 0;
   double clock_offset_ = 0.0;  // applied receiver clock estimate: offset [m]
   double clock_drift_ = 0.0;   // and drift [m/s] (tight coupling)

@@ -210,6 +210,7 @@ UpdateResult InsGnssFilter<N>::update_rows(const LinearMeasurement<M, N>& m) {
     const UpdateResult r =
         apply_update<1>(Eigen::Matrix<double, 1, 1>(m.z(i)), Eigen::Matrix<double, 1, N>(m.H.row(i)),
                         Eigen::Matrix<double, 1, 1>(m.R(i, i)), false, config_.aiding_gate_threshold);
+    if (row_observer_.row) row_observer_.row(row_observer_.context, K_.col(0), H_.row(0), m.R(i, i), r.accepted);
     out.nis += r.nis;
     out.innovation(i) = r.innovation(0);
     out.S(i, i) = r.S(0, 0);
@@ -317,6 +318,7 @@ typename InsGnssFilter<N>::RangingUpdate InsGnssFilter<N>::update_ranging(const 
         rows.range_rate(sats.sat[u], clock_offset_, clock_drift_, z.pseudo_range_rate[u], var.pseudo_range_rate[u])};
     for (const LinearMeasurement<1, N>& mi : m) {
       const UpdateResult r = apply_update<1>(mi.z, mi.H, mi.R, false);
+      if (row_observer_.row) row_observer_.row(row_observer_.context, K_.col(0), H_.row(0), mi.R(0, 0), r.accepted);
       ++out.measurements;
       out.nis += r.nis;  // every row's, accepted or not, as update_rows: chi-square with `measurements` dof
       if (r.accepted) {

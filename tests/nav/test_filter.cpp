@@ -749,6 +749,72 @@ TEST(InsGnssFilter, NoHeapAllocationInPropagateAndUpdate) {
 #endif
 }
 
+// The row observer (for covariance analysis): every scalar row of an aid
+// update, in order, with the gain the filter applied. Each gain must equal
+// K_i = P_{i-1} h_i^T / (h_i P_{i-1} h_i^T + r_i), the sequential Joseph form
+// written out densely here from the filter's prior P, and the rows' Joseph
+// updates P_i = (I - K_i h_i) P_{i-1} (I - K_i h_i)^T + r_i K_i K_i^T must
+// reproduce the filter's posterior. Observer off: no calls.
+struct RowLog {
+  std::vector<Eigen::VectorXd> K;
+  std::vector<Eigen::RowVectorXd> h;
+  std::vector<double> r;
+  int rejected = 0;
+};
+
+template <int N>
+void log_row(void* context, const Eigen::Matrix<double, N, 1>& K, const Eigen::Matrix<double, 1, N>& h, double r,
+             bool accepted) {
+  RowLog& log = *static_cast<RowLog*>(context);
+  log.K.emplace_back(K);
+  log.h.emplace_back(h);
+  log.r.push_back(r);
+  if (!accepted) ++log.rejected;
+}
+
+TEST(InsGnssFilter, RowObserverSeesEachAidRowWithTheGainItApplied) {
+  constexpr int N = 21;  // biases + 3 vehicle states: 18 in capacity 21
+  const Stationary s = stationary(0.01);
+  FilterSetup fs = bias_setup(Architecture::closed_loop);
+  fs.config.vehicle_states = true;
+  fs.config.odometer_lever_arm_b = Vector3d(-1.2, 0.6, 0.4);
+  Eigen::Matrix<double, N, N> P0 = Eigen::Matrix<double, N, N>::Identity();
+  P0.topLeftCorner<15, 15>() = fs.P0;
+  P0.block<3, 3>(15, 15) = Vector3d(1e-5, 1e-4, 1e-4).asDiagonal();  // scale factor, mounting pitch, yaw
+  InsGnssFilter<N> f(fs.config, s.truth, P0);
+  for (int k = 0; k < 50; ++k) f.propagate(s.inc, s.dt);
+  const auto count_rows = [&](RowLog& log, auto&& update) {
+    f.flush_covariance();
+    const Eigen::MatrixXd prior = f.P();
+    update();
+    Eigen::MatrixXd P = prior;
+    for (std::size_t i = 0; i < log.K.size(); ++i) {
+      const Eigen::VectorXd a = P * log.h[i].transpose();
+      const double S = log.h[i].dot(a) + log.r[i];
+      const Eigen::VectorXd K = a / S;
+      EXPECT_LT((log.K[i] - K).norm(), 1e-12 * K.norm()) << "row " << i;
+      const Eigen::MatrixXd IKh = Eigen::MatrixXd::Identity(N, N) - K * log.h[i];
+      P = IKh * P * IKh.transpose() + log.r[i] * K * K.transpose();
+    }
+    const Eigen::MatrixXd posterior = f.P();
+    EXPECT_LT((P - posterior).cwiseAbs().maxCoeff(), 1e-12 * prior.cwiseAbs().maxCoeff());
+    EXPECT_EQ(log.rejected, 0);
+    return static_cast<int>(log.K.size());
+  };
+  RowLog odo, nhc, zupt;
+  f.set_row_observer({&log_row<N>, &odo});
+  EXPECT_EQ(count_rows(odo, [&] { f.update_odometer(0.01, 1e-4); }), 1);
+  f.set_row_observer({&log_row<N>, &nhc});
+  EXPECT_EQ(count_rows(nhc, [&] { f.update_nonholonomic(Eigen::Vector2d(1e-3, -2e-3), Eigen::Vector2d(2.5e-3, 9e-4).asDiagonal()); }), 2);
+  f.set_row_observer({&log_row<N>, &zupt});
+  EXPECT_EQ(count_rows(zupt, [&] { f.update_zero_velocity(Vector3d(1e-3, -2e-3, 5e-4), 1e-4); }), 3);
+  EXPECT_DOUBLE_EQ(nhc.r[0], 2.5e-3);
+  EXPECT_DOUBLE_EQ(nhc.r[1], 9e-4);
+  f.set_row_observer({});  // off again
+  f.update_zero_velocity(Vector3d(1e-3, -2e-3, 5e-4), 1e-4);
+  EXPECT_EQ(zupt.K.size(), 3u);
+}
+
 // Not an assertion, so not run in CI (DISABLED_; navmc bench is the measurement):
 // the cost per IMU epoch for the record. Run it with --gtest_also_run_disabled_tests.
 TEST(InsGnssFilter, DISABLED_TimingPerEpochReport) {
