@@ -11,11 +11,13 @@
 #include "engine/capacity.hpp"
 #include "engine/step_loop.hpp"
 #include "engine/gnss_update.hpp"
+#include "nav/aiding/land_vehicle.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
 #include "nav/gnss/loosely_coupled.hpp"
 #include "nav/ins/error_model.hpp"
 #include "sim/gnss/gnss_model.hpp"
+#include "sim/vehicle/vehicle_model.hpp"
 
 namespace navmc::engine {
 
@@ -38,8 +40,33 @@ using Matrix9d = Eigen::Matrix<double, 9, 9>;
 constexpr nav::StateLayout kTruth = nav::state_layout(nav::StateSet::g_sensitivity, true, nav::kNoTerms);
 constexpr int kTruthStates = kTruth.size;  // 48
 constexpr int kCorr = kTruthStates;        // 3 correlated-error states (NED)
-constexpr int kApplied = kCorr + 3;        // the filter's applied sensor estimate, N - 9 states
+constexpr int kVeh = kCorr + 3;            // land vehicle: odometer scale factor, mounting pitch and yaw
 static_assert(kTruthStates == 48);
+// The truth of the land-vehicle rows: kTruth plus the 3 vehicle states (at kTruthStates).
+constexpr nav::StateLayout kTruthVehicle =
+    nav::state_layout(nav::StateSet::g_sensitivity, true, nav::kNoTerms, false, true);
+static_assert(kTruthVehicle.size == kTruthStates + 3 && kTruthVehicle.veh == kTruthStates);
+
+// The land-vehicle states enter y when the filter has them (land-vehicle aiding).
+bool has_vehicle(const Scenario& s) { return nav::state_layout(s.filter.options).veh >= 0; }
+// Index of the filter's applied sensor estimate (N - 9 states) in y.
+int applied_index(const Scenario& s) { return kVeh + (has_vehicle(s) ? 3 : 0); }
+
+// The white noise one source puts on each land-vehicle row (per output).
+struct AidVariances {
+  double odometer = 0.0;         // [m^2/s^2]
+  double odometer_moving = 0.0;  // only while the wheel turns (quantization) [m^2/s^2]
+  Eigen::Vector2d nonholonomic = Eigen::Vector2d::Zero();  // lateral, vertical [m^2/s^2]
+  double zero_velocity = 0.0;      // per axis [m^2/s^2]
+  Vector3d zero_angular_rate = Vector3d::Zero();  // per body axis [rad^2/s^2]
+  void add(const AidVariances& o) {
+    odometer += o.odometer;
+    odometer_moving += o.odometer_moving;
+    nonholonomic += o.nonholonomic;
+    zero_velocity += o.zero_velocity;
+    zero_angular_rate += o.zero_angular_rate;
+  }
+};
 
 // One error source: its part of the initial covariance (as a factor L0 L0^T
 // for a random constant, dense for a process) and of the noise.
@@ -53,6 +80,7 @@ struct Source {
   VectorXd sensor_psd;                    // n - 9: driving PSD of the s and c states
   Vector3d pos_var_ned = Vector3d::Zero();  // white GNSS position noise [m^2]
   Vector3d vel_var_ned = Vector3d::Zero();  // white GNSS velocity noise [m^2/s^2]
+  AidVariances aid;                         // white noise of the land-vehicle rows
 };
 
 Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
@@ -123,12 +151,17 @@ std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_
     if (!m.noise.isZero()) {
       Source src = make(p + ".noise", false, 0);
       (t.gyro ? src.gyro_psd : src.accel_psd) = sq(m.noise);
+      // ZARU compares the rate of one interval, which carries that
+      // interval's white noise: S / dt per axis (isotropic part).
+      if (t.gyro) src.aid.zero_angular_rate = sq(m.noise) / dt;
       out.push_back(std::move(src));
     }
     if (!m.quantization.isZero()) {
       // White-noise equivalent: q^2 / 12 per sample, a PSD of q^2 / (12 dt).
       Source src = make(p + ".quantization", false, 0);
       (t.gyro ? src.gyro_psd : src.accel_psd) = sq(m.quantization) / (12.0 * dt);
+      // The rate of one interval: (e_k - e_k-1) / dt, variance q^2 / (6 dt^2).
+      if (t.gyro) src.aid.zero_angular_rate = sq(m.quantization) / (6.0 * dt * dt);
       out.push_back(std::move(src));
     }
     if (!m.scale_factor.sigma.isZero()) {
@@ -149,6 +182,47 @@ std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_
     Source src = make("imu.gyro.g_sensitivity", true, 9);
     for (int k = 0; k < 9; ++k) src.L0(kTruth.gg + k, k) = G.sigma(k / 3, k % 3);
     out.push_back(std::move(src));
+  }
+  if (n >= kVeh + 3 + 6 && has_vehicle(s)) {  // land vehicle (y has its 3 states)
+    const sim::VehicleSpec& v = s.vehicle;
+    mean0(kVeh) = v.odometer.scale_factor_value;
+    mean0.segment<2>(kVeh + 1) = v.mounting_value.tail<2>();  // pitch, yaw (roll: no first-order effect)
+    if (v.odometer.scale_factor_sigma != 0.0) {
+      Source src = make("vehicle.odometer.scale_factor", true, 1);
+      src.L0(kVeh, 0) = v.odometer.scale_factor_sigma;
+      out.push_back(std::move(src));
+    }
+    if (!v.mounting_sigma.tail<2>().isZero()) {
+      Source src = make("vehicle.mounting", true, 2);
+      src.L0(kVeh + 1, 0) = v.mounting_sigma.y();
+      src.L0(kVeh + 2, 1) = v.mounting_sigma.z();
+      out.push_back(std::move(src));
+    }
+    if (v.odometer.noise != 0.0) {
+      Source src = make("vehicle.odometer.noise", false, 0);
+      src.aid.odometer = v.odometer.noise * v.odometer.noise;
+      out.push_back(std::move(src));
+    }
+    if (v.odometer.quantization != 0.0) {
+      // White-noise equivalent of the pulse count while the wheel turns:
+      // (r_k-1 - r_k) / T, r uniform on [0, q): q^2 / (6 T^2); at rest the
+      // odometer reports exactly 0.
+      const double T = 1.0 / v.odometer.rate_hz;
+      Source src = make("vehicle.odometer.quantization", false, 0);
+      src.aid.odometer_moving = v.odometer.quantization * v.odometer.quantization / (6.0 * T * T);
+      out.push_back(std::move(src));
+    }
+    if (v.lateral_noise != 0.0 || v.vertical_noise != 0.0) {
+      Source src = make("vehicle.constraint_noise", false, 0);
+      src.aid.nonholonomic = Eigen::Vector2d(v.lateral_noise * v.lateral_noise, v.vertical_noise * v.vertical_noise);
+      out.push_back(std::move(src));
+    }
+    if (v.zero_velocity_noise != 0.0 || v.zero_rate_noise != 0.0) {
+      Source src = make("vehicle.stationary_noise", false, 0);
+      src.aid.zero_velocity = v.zero_velocity_noise * v.zero_velocity_noise;
+      src.aid.zero_angular_rate = Vector3d::Constant(v.zero_rate_noise * v.zero_rate_noise);
+      out.push_back(std::move(src));
+    }
   }
   if (s.gnss.enabled) {
     if (!s.gnss.position_noise.isZero()) {
@@ -188,6 +262,7 @@ Source total_source(const std::vector<Source>& sources, int n) {
     t.sensor_psd += s.sensor_psd;
     t.pos_var_ned += s.pos_var_ned;
     t.vel_var_ned += s.vel_var_ned;
+    t.aid.add(s.aid);
   }
   return t;
 }
@@ -278,6 +353,29 @@ class JointPropagation {
     mean_.noalias() += GK * Hm;
   }
 
+  // One scalar row of a sequential update: y <- y + gk z, z = hy y + v, the
+  // white v of each source with the variance r_of(source).
+  template <class RowVariance>
+  void update_row(const VectorXd& gk, const Eigen::RowVectorXd& hy, RowVariance&& r_of) {
+    auto update_full = [&](MatrixXd& Y, const Source& s) {
+      const VectorXd w = Y * hy.transpose();  // n
+      const double m = hy.dot(w) + r_of(s);
+      Y.noalias() += gk * w.transpose();
+      Y.noalias() += w * gk.transpose();
+      Y.noalias() += (m * gk) * gk.transpose();
+    };
+    update_full(Y_total_, total_);
+    for (std::size_t i = 0; i < sources_.size(); ++i) {
+      if (sources_[i].low_rank) {
+        const Eigen::RowVectorXd hl = hy * L_[i];
+        L_[i].noalias() += gk * hl;
+      } else {
+        update_full(L_[i], sources_[i]);
+      }
+    }
+    mean_ += gk * hy.dot(mean_);
+  }
+
   const MatrixXd& total() const { return Y_total_; }
   const VectorXd& mean() const { return mean_; }
   std::size_t source_count() const { return sources_.size(); }
@@ -356,7 +454,8 @@ struct QuantityMap {
 
 std::vector<std::string> error_sources(const Scenario& s) {
   VectorXd mean0;
-  const std::vector<Source> src = build_sources(s, kApplied + 6, Matrix3d::Identity(), fuses_velocity(s), mean0);
+  const std::vector<Source> src =
+      build_sources(s, applied_index(s) + 6, Matrix3d::Identity(), fuses_velocity(s), mean0);
   std::vector<std::string> names;
   for (const Source& x : src) names.push_back(x.name);
   return names;
@@ -370,10 +469,10 @@ void check_covariance_scenario(const Scenario& s) {
     throw std::invalid_argument(
         "gnss.solution: least_squares is not available to the covariance analysis yet (its fixes carry "
         "per-satellite errors correlated over time); use method: monte_carlo");
-  if (s.filter.aiding.any())
+  if (s.filter.aiding.stationary_updates() && s.filter.aiding.detection == StationaryDetection::imu)
     throw std::invalid_argument(
-        "filter.aiding: land-vehicle aiding is not available to the covariance analysis yet; use method: "
-        "monte_carlo");
+        "filter.aiding.stationary.detection: imu is not available to the covariance analysis (it has no IMU "
+        "noise to detect with); use detection: scenario");
 }
 
 namespace {
@@ -381,9 +480,9 @@ namespace {
 // The quantities the trial records (error_groups.hpp) for a filter of
 // layout Lf, and their rows as combinations of y (the joint state: truth
 // errors, correlated GNSS error, the filter's applied sensor estimate).
-std::vector<QuantityMap> quantity_maps(const nav::StateLayout& Lf) {
+std::vector<QuantityMap> quantity_maps(const nav::StateLayout& Lf, int applied) {
   std::vector<QuantityMap> maps;
-  auto a_index = [](int filter_index) { return kApplied + filter_index - 9; };
+  auto a_index = [applied](int filter_index) { return applied + filter_index - 9; };
   for (const ErrorGroupInfo& g : kErrorGroups) {
     if (!recorded(g.group, Lf)) continue;
     QuantityMap q;
@@ -409,9 +508,10 @@ std::vector<QuantityMap> quantity_maps(const nav::StateLayout& Lf) {
       case ErrorGroup::accel_cross_coupling: sensor(Lf.ma, kTruth.ma); break;
       case ErrorGroup::gyro_cross_coupling: sensor(Lf.mg, kTruth.mg); break;
       case ErrorGroup::gyro_g_sensitivity: sensor(Lf.gg, kTruth.gg); break;
-      case ErrorGroup::odometer_scale_factor:
-      case ErrorGroup::mounting:  // never recorded: the analysis refuses land-vehicle aiding (check_covariance_scenario)
-        throw std::logic_error("covariance analysis: no land-vehicle states");
+      // estimate minus truth, as the trial records them (small angles: the
+      // mounting's -log(C_true C^T) is the difference of pitch and yaw)
+      case ErrorGroup::odometer_scale_factor: sensor(Lf.veh, kVeh); break;
+      case ErrorGroup::mounting: sensor(Lf.veh + 1, kVeh + 1); break;
     }
     // (without Gauss-Markov filter states, the bias rows still subtract the truth's Gauss-Markov part)
     if ((g.group == ErrorGroup::accel_bias && Lf.gma < 0) || (g.group == ErrorGroup::gyro_bias && Lf.gmg < 0)) {
@@ -433,7 +533,8 @@ class CovarianceRun {
   CovarianceRun(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& opt, int epochs,
                 CovarianceResult& res)
       : s_(s), truth_(truth), res_(res), beliefs_(filter_beliefs(s)), Lf_(nav::state_layout(beliefs_.config)),
-        S_f_(Lf_.size - 9), n_(kApplied + S_f_), dt_(1.0 / s.imu.rate_hz), method_(beliefs_.config.discretization),
+        S_f_(Lf_.size - 9), applied_(applied_index(s)), n_(applied_ + S_f_), dt_(1.0 / s.imu.rate_hz),
+        method_(beliefs_.config.discretization), C_b_v_true_(nav::mounting_dcm(s.vehicle.mounting_value)),
         filter_(make_filter(truth, beliefs_, Lf_)), joint_(make_joint(opt)) {
     // Filter sensor state j (index 9 + j) -> the truth state of the same term.
     to_truth_.assign(static_cast<std::size_t>(S_f_), 0);
@@ -451,18 +552,22 @@ class CovarianceRun {
     map_block(Lf_.gg, kTruth.gg, 9);
     map_block(Lf_.gma, kTruth.gma, 3);
     map_block(Lf_.gmg, kTruth.gmg, 3);
+    // The vehicle states map to y's (not to the 48-state truth: -1 there).
+    if (Lf_.veh >= 0)
+      for (int i = 0; i < 3; ++i) to_truth_[static_cast<std::size_t>(Lf_.veh + i - 9)] = -1;
     // The truth's sensor dynamics (only the Gauss-Markov correlation times enter F).
     if (s.imu.accel.bias_instability.correlation_time > 0.0)
       truth_model_.accel_bias_tau = s.imu.accel.bias_instability.correlation_time;
     if (s.imu.gyro.bias_instability.correlation_time > 0.0)
       truth_model_.gyro_bias_tau = s.imu.gyro.bias_instability.correlation_time;
     tau_c_ = s.gnss.correlated_position_error.correlation_time;
+    if (s.filter.aiding.stationary_updates()) stationary_ = sim::stationary_intervals(truth);
     // The filter's sensor dynamics: constant (they depend on its correlation times only).
     fs_f_ = nav::error_dynamics_blocks<N>(nav::DynamicsAverages{}, beliefs_.config.imu,
                                           beliefs_.config.gravity_gradient, Lf_)
                 .fs.head(S_f_);
     res.state_size = Lf_.size;
-    maps_ = quantity_maps(Lf_);
+    maps_ = quantity_maps(Lf_, applied_);
     for (const QuantityMap& q : maps_) {
       CovarianceQuantity c;
       c.group = q.group;
@@ -482,7 +587,10 @@ class CovarianceRun {
     update(k);
     return true;
   }
-  bool aid_epoch(std::int64_t, int, const AidsDue&, bool) { return true; }  // (check_covariance_scenario refuses aids)
+  bool aid_epoch(std::int64_t k, int, const AidsDue& due, bool) {
+    aid_updates(k, due);
+    return true;
+  }
   bool statistics_epoch(std::int64_t k, int e) {
     record(k, e);
     return true;
@@ -499,7 +607,8 @@ class CovarianceRun {
  private:
   static FilterBeliefs filter_beliefs(const Scenario& s) {
     FilterBeliefs b = make_beliefs(s);
-    b.config.gate_threshold = 0.0;  // every fix is taken
+    b.config.gate_threshold = 0.0;         // every fix is taken
+    b.config.aiding_gate_threshold = 0.0;  // and every aid row
     return b;
   }
   static nav::InsGnssFilter<N> make_filter(const sim::Truth& truth, const FilterBeliefs& b, const nav::StateLayout& L) {
@@ -525,16 +634,36 @@ class CovarianceRun {
   void update(std::int64_t k);
   // Epoch e of the result at step k.
   void record(std::int64_t k, int e);
+  // The land-vehicle aids due at step k (the trial's aid_updates, on the
+  // exact measurements), each row into the joint system with the filter's gain.
+  void aid_updates(std::int64_t k, const AidsDue& due);
+  // The rows of one aid update: Hy, the truth's rows on y; r_of(source, i), row i's noise.
+  template <class Update, class RowVariance>
+  void aid_rows(const Eigen::MatrixXd& Hv, Update&& update, RowVariance&& r_of);
+  struct Row {
+    VectorXd K;
+    double r = 0.0;
+  };
+  static void observe_row(void* context, const typename nav::InsGnssFilter<N>::StateVector& K,
+                          const Eigen::Matrix<double, 1, N>&, double r, bool) {
+    auto& rows = *static_cast<std::vector<Row>*>(context);
+    rows.push_back({K, r});
+  }
 
   const Scenario& s_;
   const sim::Truth& truth_;
   CovarianceResult& res_;
   FilterBeliefs beliefs_;
   nav::StateLayout Lf_;
-  int S_f_;  // the filter's sensor (and clock, vehicle, consider) states [-]
-  int n_;    // states of the joint system y [-]
+  int S_f_;      // the filter's sensor (and clock, vehicle, consider) states [-]
+  int applied_;  // index of the filter's applied estimate in y
+  int n_;        // states of the joint system y [-]
   double dt_;
   nav::Discretization method_;
+  Matrix3d C_b_v_true_;  // the truth's nominal mounting (its random part is a source)
+  std::vector<sim::StationaryInterval> stationary_;  // the truth's (ZUPT, ZARU: detection scenario)
+  sim::StationaryCursor truth_stationary_{stationary_};
+  std::vector<Row> rows_;  // the filter's rows of one aid update (RowObserver)
   nav::InsGnssFilter<N> filter_;
   JointPropagation joint_;
   std::vector<int> to_truth_;
@@ -558,7 +687,10 @@ void CovarianceRun<N>::flush() {
   Phi_.A = nav::structured_transition<kTruthStates>(Ft, T, method_).nn;
   // F of y: truth sensor columns, no c columns, minus the truth's column of each applied state.
   Fns_.leftCols(kTruthStates - 9) = Ft.Fns;
-  for (int j = 0; j < S_f_; ++j) Fns_.col(kApplied - 9 + j) = -Ft.Fns.col(to_truth_[static_cast<std::size_t>(j)] - 9);
+  for (int j = 0; j < S_f_; ++j) {
+    const int t = to_truth_[static_cast<std::size_t>(j)];
+    if (t >= 0) Fns_.col(applied_ - 9 + j) = -Ft.Fns.col(t - 9);  // (vehicle states: no dynamics)
+  }
   Phi_.fs.head(kTruthStates - 9) = Ft.fs;
   Phi_.fs.segment<3>(kCorr - 9).setConstant(tau_c_ > 0.0 ? -1.0 / tau_c_ : 0.0);
   Phi_.fs.tail(S_f_) = fs_f_;
@@ -605,13 +737,96 @@ void CovarianceRun<N>::update(std::int64_t k) {
   Hy_ = MatrixXd::Zero(m, n_);
   Hy_.leftCols(kTruthStates) = H48.topRows(m);
   Hy_.block(0, kCorr, 3, 3) = C_n_e;
-  for (int j = 0; j < S_f_; ++j) Hy_.col(kApplied + j) = -H48.topRows(m).col(to_truth_[static_cast<std::size_t>(j)]);
+  for (int j = 0; j < S_f_; ++j) {
+    const int t = to_truth_[static_cast<std::size_t>(j)];
+    if (t >= 0) Hy_.col(applied_ + j) = -H48.topRows(m).col(t);
+  }
   const Eigen::Matrix<double, N, 6>& K = filter_.last_gain();
   GK_ = MatrixXd::Zero(n_, m);
   GK_.topRows(9) = -K.template topRows<9>().leftCols(m);
   GK_.bottomRows(S_f_) = K.middleRows(9, S_f_).leftCols(m);  // (rows beyond the layout: the capacity's padding)
   joint_.update(GK_, Hy_, C_n_e);
   ++res_.updates;
+}
+
+template <int N>
+template <class Update, class RowVariance>
+void CovarianceRun<N>::aid_rows(const MatrixXd& Hv, Update&& update, RowVariance&& r_of) {
+  rows_.clear();
+  filter_.set_row_observer({&CovarianceRun<N>::observe_row, &rows_});
+  update();
+  filter_.set_row_observer({});
+  if (static_cast<Eigen::Index>(rows_.size()) != Hv.rows())
+    throw std::logic_error("covariance analysis: the filter's aid rows do not match the truth's");
+  Eigen::RowVectorXd hy(n_);
+  VectorXd gk(n_);
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    // The truth's row on y (kTruthVehicle columns: the 48 truth states, then
+    // the 3 vehicle states), minus its columns at the filter's applied estimate.
+    const auto h = Hv.row(static_cast<Eigen::Index>(i));
+    hy.setZero();
+    hy.head(kTruthStates) = h.head(kTruthStates);
+    hy.segment(kVeh, 3) = h.segment(kTruthStates, 3);
+    for (int j = 0; j < S_f_; ++j) {
+      const int t = to_truth_[static_cast<std::size_t>(j)];
+      hy(applied_ + j) = -(t >= 0 ? h(t) : h(kTruthStates + (j + 9 - Lf_.veh)));
+    }
+    const VectorXd& K = rows_[i].K;
+    gk.setZero();
+    gk.head(9) = -K.head(9);
+    gk.tail(S_f_) = K.segment(9, S_f_);  // (rows beyond the layout: the capacity's padding)
+    joint_.update_row(gk, hy, [&](const Source& src) { return r_of(src, static_cast<int>(i)); });
+  }
+}
+
+template <int N>
+void CovarianceRun<N>::aid_updates(std::int64_t k, const AidsDue& due) {
+  const AidingSpec& aid = s_.filter.aiding;
+  const AidingVariances& R = beliefs_.aiding;
+  const bool odometer_epoch = due.odometer && aid.odometer;
+  const bool nhc_epoch = due.aiding && aid.nonholonomic;
+  const bool stationary = due.aiding && (aid.zero_velocity || aid.zero_angular_rate) && truth_stationary_.at(truth_.time(k));
+  if (!odometer_epoch && !nhc_epoch && !stationary) return;
+  filter_.flush_covariance();
+  flush();
+  constexpr int NT = kTruthVehicle.size;
+  const nav::NavState T = truth_.state(k);
+  const std::size_t kk = static_cast<std::size_t>(k);
+  const Vector3d u_v = nav::wheel_velocity_v(T, truth_.w_ib_b[kk], s_.vehicle.odometer.lever_arm_b, C_b_v_true_);
+  const Vector3d f = truth_.dv_ib_b[k > 0 ? kk - 1 : 0] / dt_;
+  const Vector3d& l_bw = s_.vehicle.odometer.lever_arm_b;
+  // The truth's rows at the filter's state of each update (each aid feeds back before the next).
+  auto vehicle_rows = [&] {
+    return nav::VehicleRows<NT>(filter_.ins(), filter_.corrected_angular_rate(), f, Matrix3d::Identity(), l_bw,
+                                filter_.mounting_estimate(), kTruthVehicle);
+  };
+  if (odometer_epoch) {
+    const double z = (1.0 + s_.vehicle.odometer.scale_factor_value) * u_v.x();  // the odometer without its noise
+    const MatrixXd Hv = vehicle_rows().odometer(z, filter_.odometer_scale_factor(), R.odometer).H;
+    const bool moving = std::abs(u_v.x()) > 1e-6;
+    aid_rows(Hv, [&] { filter_.update_odometer(z, R.odometer); },
+             [&](const Source& src, int) { return src.aid.odometer + (moving ? src.aid.odometer_moving : 0.0); });
+  }
+  if (nhc_epoch) {
+    const Eigen::Vector2d z = u_v.tail<2>();
+    const MatrixXd Hv = vehicle_rows().nonholonomic(z, R.nonholonomic.asDiagonal()).H;
+    aid_rows(Hv, [&] { filter_.update_nonholonomic(z, R.nonholonomic.asDiagonal()); },
+             [&](const Source& src, int i) { return src.aid.nonholonomic(i); });
+  }
+  if (!stationary) return;
+  if (aid.zero_velocity) {
+    const MatrixXd Hv = nav::zero_velocity_measurement<NT>(filter_.ins(), Vector3d::Zero(), R.zero_velocity).H;
+    aid_rows(Hv, [&] { filter_.update_zero_velocity(Vector3d::Zero(), R.zero_velocity); },
+             [&](const Source& src, int) { return src.aid.zero_velocity; });
+  }
+  if (aid.zero_angular_rate) {
+    const MatrixXd Hv =
+        nav::zero_angular_rate_measurement<NT>(filter_.ins(), filter_.corrected_angular_rate(), f, Matrix3d::Identity(),
+                                               kTruthVehicle, Vector3d::Zero(), R.zero_angular_rate)
+            .H;
+    aid_rows(Hv, [&] { filter_.update_zero_angular_rate(Vector3d::Zero(), R.zero_angular_rate); },
+             [&](const Source& src, int i) { return src.aid.zero_angular_rate(i); });
+  }
 }
 
 template <int N>

@@ -95,11 +95,10 @@ class Trial {
   using Covariance = Eigen::Matrix<double, N, N>;
 
   Trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec)
-      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), stationary_(ctx.stationary),
-        schedule_(ctx.schedule), rec_(rec), sensors_(s_, truth_, trial), detector_(s_.filter.aiding.detector),
+      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), schedule_(ctx.schedule), rec_(rec), sensors_(s_, truth_, trial), detector_(s_.filter.aiding.detector),
         detect_imu_(s_.filter.aiding.stationary_updates() &&
                     s_.filter.aiding.detection == StationaryDetection::imu),
-        filter_(make_filter()) {
+        truth_stationary_(ctx.stationary), filter_(make_filter()) {
     rec_.reset();
     rec_.trial = static_cast<int>(trial);
     int slot = 0;  // the run's groups, in table order (make_layout)
@@ -144,8 +143,6 @@ class Trial {
   // statistics); `detected`: the IMU stationarity detector closed a
   // stationary window with the last increment.
   void aid_updates(std::int64_t k, int epoch, const AidsDue& due);
-  // The truth is stationary at t (detection: scenario), by a cursor over ctx.stationary.
-  bool truth_stationary(double t);
   // An aid's update: counted when accepted; its NIS (and dimension) summed
   // whether accepted or gated out, as the GNSS NIS is (TrialRecord::event_nis).
   void count(Aid a, int epoch, const nav::UpdateResult& r) {
@@ -159,13 +156,12 @@ class Trial {
   const sim::Truth& truth_;
   const FilterBeliefs& beliefs_;
   const GnssSky& sky_;
-  const std::vector<sim::StationaryInterval>& stationary_;
   const Schedule& schedule_;
   analysis::TrialRecord& rec_;
   TrialSensors sensors_;
   nav::StationarityDetector detector_;
   bool detect_imu_;
-  std::size_t stationary_cursor_ = 0;
+  sim::StationaryCursor truth_stationary_;  // detection: scenario, over ctx.stationary
   double last_odometer_speed_ = 0.0;  // the last odometer output [m/s] (IMU stationarity detection)
   nav::SatelliteSet visible_;                                // this epoch's satellites (no heap per epoch)
   std::array<double, nav::kMaxSatellites> elevations_{};     // and their elevations [rad]
@@ -244,14 +240,6 @@ std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
   return fuse_gnss_fix<N>(filter_, beliefs_, fix.r_ea_e, fix.v_ea_e).nis;
 }
 
-template <int N>
-bool Trial<N>::truth_stationary(double t) {
-  // Steps only move forward: advance past intervals that ended before t.
-  while (stationary_cursor_ < stationary_.size() && stationary_[stationary_cursor_].end < t - 1e-9)
-    ++stationary_cursor_;
-  return stationary_cursor_ < stationary_.size() && stationary_[stationary_cursor_].start <= t + 1e-9;
-}
-
 // The aids of step k. What each passes the filter (sim/vehicle/vehicle_model.hpp):
 // the odometer and the NHC, the truth's wheel velocity in the trial's true
 // vehicle frame (its own mounting) with the odometer's errors or the slip
@@ -277,7 +265,7 @@ void Trial<N>::aid_updates(std::int64_t k, int epoch, const AidsDue& due) {
   const bool wheels_still = !aid.odometer || std::abs(last_odometer_speed_) <= 3.0 * std::sqrt(R.odometer);
   const bool stationary = aid.detection == StationaryDetection::imu
                               ? due.detected && wheels_still
-                              : due.aiding && truth_stationary(truth_.time(k));
+                              : due.aiding && truth_stationary_.at(truth_.time(k));
   if (!stationary) return;
   if (aid.zero_velocity) count(Aid::zero_velocity, epoch, filter_.update_zero_velocity(sensors_.zero_velocity(), R.zero_velocity));
   if (aid.zero_angular_rate)

@@ -110,4 +110,20 @@ struct StationaryInterval {
 std::vector<StationaryInterval> stationary_intervals(const Truth& truth, double speed_tolerance = 1e-9,
                                                      double rate_tolerance = 1e-12);
 
+/// Whether the truth is stationary at t, over intervals in time order, for
+/// times that only move forward (a cursor: O(1) per query, amortized).
+class StationaryCursor {
+ public:
+  explicit StationaryCursor(const std::vector<StationaryInterval>& intervals) : intervals_(&intervals) {}
+  bool at(double t) {
+    const std::vector<StationaryInterval>& v = *intervals_;
+    while (next_ < v.size() && v[next_].end < t - 1e-9) ++next_;  // past intervals that ended before t
+    return next_ < v.size() && v[next_].start <= t + 1e-9;
+  }
+
+ private:
+  const std::vector<StationaryInterval>* intervals_;
+  std::size_t next_ = 0;
+};
+
 }  // namespace navmc::sim

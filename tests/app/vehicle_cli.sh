@@ -100,7 +100,13 @@ sys.exit(not (54 <= z <= 60 and moving == 0))
 PYEOF
 
 "$NAVMC" budget "$SRC/scenarios/car-odometer.yaml" -o "$W/b.h5" >"$W/bout" 2>"$W/berr"
-check "budget of an aided scenario is bad input (exit 2)" [ $? -eq 2 ]
+check "budget of the aided car exits 0" [ $? -eq 0 ]
+check "the budget names the vehicle's sources" sh -c "h5ls '$W/b.h5/budget/position_ned' | grep -q 'vehicle.constraint_noise' && grep -q 'vehicle\.' '$W/bout'"
+"$NAVMC" budget "$SRC/scenarios/car-odometer.yaml" --set filter.aiding.stationary.detection=imu -o "$W/bi.h5" \
+  >"$W/biout" 2>"$W/bierr"
+rc=$?
+check "budget with IMU stationarity detection is bad input (exit 2, names the key, writes nothing)" \
+  sh -c "[ $rc -eq 2 ] && grep -q 'detection' '$W/bierr' && [ ! -e '$W/bi.h5' ]"
 "$NAVMC" export "$SRC/scenarios/car-odometer.yaml" -o "$W/e" >"$W/eout" 2>"$W/eerr"
 check "export of an aided scenario is bad input (exit 2)" [ $? -eq 2 ]
 exit $fail

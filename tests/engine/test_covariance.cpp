@@ -236,6 +236,30 @@ TEST(Covariance, MismatchedFilterAgreesWithMonteCarlo) {
   expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "tactical, 15-state random-walk filter");
 }
 
+TEST(Covariance, LandVehicleAidsAgreeWithMonteCarlo) {
+  // The odometer (scale factor, noise, quantization as its white-noise
+  // equivalent), the NHC (slip, suspension, mounting) and ZUPT, each row
+  // with the filter's own gain (issue 30); 1000 trials, the Bonferroni
+  // criterion of MismatchedFilterAgreesWithMonteCarlo.
+  const Analysed a = analyse("budget_car.yaml");
+  for (const char* name : {"vehicle.odometer.scale_factor", "vehicle.mounting", "vehicle.odometer.noise",
+                           "vehicle.odometer.quantization", "vehicle.constraint_noise", "vehicle.stationary_noise"})
+    EXPECT_NE(std::find(a.r.sources.begin(), a.r.sources.end(), name), a.r.sources.end()) << name;
+  ASSERT_NE(a.r.find(ErrorGroup::odometer_scale_factor), nullptr);
+  double worst = 0.0;  // the sources add up to the total, as without aids
+  for (const CovarianceQuantity& q : a.r.quantities)
+    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
+      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
+        double sum = 0.0;
+        for (const auto& b : q.budget) sum += b(k, c);
+        const double total = q.true_sigma(k, c) * q.true_sigma(k, c);
+        if (total > 0.0) worst = std::max(worst, std::abs(sum - total) / total);
+      }
+  EXPECT_LT(worst, 1e-9);
+  const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
+  expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "car: odometer, NHC, ZUPT");
+}
+
 TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
   // One source at a time under the same mismatched filter: a process the
   // filter models differently (bias instability), an unmodelled constant
