@@ -183,7 +183,7 @@ std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_
     for (int k = 0; k < 9; ++k) src.L0(kTruth.gg + k, k) = G.sigma(k / 3, k % 3);
     out.push_back(std::move(src));
   }
-  if (n >= kVeh + 3 + 6 && has_vehicle(s)) {  // land vehicle (y has its 3 states)
+  if (has_vehicle(s)) {  // land vehicle (y has its 3 states)
     const sim::VehicleSpec& v = s.vehicle;
     mean0(kVeh) = v.odometer.scale_factor_value;
     mean0.segment<2>(kVeh + 1) = v.mounting_value.tail<2>();  // pitch, yaw (roll: no first-order effect)
@@ -634,6 +634,11 @@ class CovarianceRun {
   void update(std::int64_t k);
   // Epoch e of the result at step k.
   void record(std::int64_t k, int e);
+  // The truth's specific force over the IMU interval that ends at step k
+  // (the linearization point of the rows, as the filter's own f_ib_b).
+  Vector3d last_specific_force(std::int64_t k) const {
+    return truth_.dv_ib_b[static_cast<std::size_t>(k > 0 ? k - 1 : 0)] / dt_;
+  }
   // The land-vehicle aids due at step k (the trial's aid_updates, on the
   // exact measurements), each row into the joint system with the filter's gain.
   void aid_updates(std::int64_t k, const AidsDue& due);
@@ -724,8 +729,7 @@ void CovarianceRun<N>::update(std::int64_t k) {
   const int m = filter_.last_update_dim();
   // The truth's measurement matrix on the 48-state layout, at the filter's INS.
   const nav::NavState& ins = filter_.ins();
-  const std::int64_t last = k > 0 ? k - 1 : 0;
-  const Vector3d f = truth_.dv_ib_b[static_cast<std::size_t>(last)] / dt_;
+  const Vector3d f = last_specific_force(k);
   Eigen::Matrix<double, 6, kTruthStates> H48 = Eigen::Matrix<double, 6, kTruthStates>::Zero();
   if (m == 6)
     H48 = nav::position_velocity_measurement<kTruthStates>(ins, filter_.corrected_angular_rate(), f,
@@ -793,7 +797,7 @@ void CovarianceRun<N>::aid_updates(std::int64_t k, const AidsDue& due) {
   const nav::NavState T = truth_.state(k);
   const std::size_t kk = static_cast<std::size_t>(k);
   const Vector3d u_v = nav::wheel_velocity_v(T, truth_.w_ib_b[kk], s_.vehicle.odometer.lever_arm_b, C_b_v_true_);
-  const Vector3d f = truth_.dv_ib_b[k > 0 ? kk - 1 : 0] / dt_;
+  const Vector3d f = last_specific_force(k);
   const Vector3d& l_bw = s_.vehicle.odometer.lever_arm_b;
   // The truth's rows at the filter's state of each update (each aid feeds back before the next).
   auto vehicle_rows = [&] {
