@@ -17,6 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Whether a regular file stands at p; never throws (a name too long for the file system is "no").
+bool file_exists(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
 constexpr std::int64_t kMaxTrials = 10'000'000;
 
 TreePtr child(const Tree& t, std::string_view key) {
@@ -64,7 +70,7 @@ TreePtr load_with_includes(const std::string& path, int depth) {
   for (const Node& f : files) {
     fs::path p = f.string();
     if (p.is_relative()) p = fs::path(path).parent_path() / p;
-    if (!fs::exists(p)) f.fail("included file '" + p.string() + "' does not exist");
+    if (!file_exists(p)) f.fail("included file '" + p.string() + "' does not exist");
     merge_into(*base, *load_with_includes(p.string(), depth + 1));
   }
   erase(*t, "include");
@@ -92,9 +98,13 @@ TreePtr expand_preset(const TreePtr& imu, const std::string& imu_path, const std
   if (!p) return imu;
   const Node pn(p, imu_path + ".preset");
   const std::string name = pn.string();
+  // A preset is a file name in the preset directories, not a path: no separators, no "..".
+  const bool plain = !name.empty() && name.size() <= 64 && name.find_first_of("/\\") == std::string::npos &&
+                     name != "." && name != "..";
   for (const auto& d : dirs) {
+    if (!plain) break;
     const fs::path f = fs::path(d) / (name + ".yaml");
-    if (fs::exists(f)) {
+    if (file_exists(f)) {
       TreePtr base = parse_yaml_file(f.string());
       Node b(base, imu_path);
       if (!b.is_map()) b.fail("preset file is not a map of imu keys");
@@ -223,7 +233,7 @@ std::vector<std::string> preset_search_path(const std::string& scenario_file) {
 }
 
 TreePtr load_scenario_tree(const std::string& path, const std::vector<std::string>& set_overrides) {
-  if (!fs::exists(path)) throw ConfigError(path + ": scenario file does not exist");
+  if (!file_exists(path)) throw ConfigError(path + ": scenario file does not exist");
   TreePtr t = load_with_includes(path, 0);
   for (const auto& s : set_overrides) {
     const auto eq = s.find('=');
