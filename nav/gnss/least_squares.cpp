@@ -97,4 +97,31 @@ LeastSquaresFix least_squares_fix(const SatelliteSet& sats, const RangingMeasure
   return fix;
 }
 
+LeastSquaresSensitivity least_squares_sensitivity(const SatelliteSet& sats, const Vector3d& r_ea_e,
+                                                  const RangingVariances& var) {
+  if (sats.count < 0 || sats.count > kMaxSatellites)
+    throw std::invalid_argument("least_squares_sensitivity: satellite count out of range");
+  LeastSquaresSensitivity out;
+  if (sats.count < 4) return out;
+  Eigen::Matrix<double, kMaxSatellites, 4> H = Eigen::Matrix<double, kMaxSatellites, 4>::Zero(), Hv = H;
+  Matrix4d N = Matrix4d::Zero(), Nv = Matrix4d::Zero();
+  for (int j = 0; j < sats.count; ++j) {
+    const RangingPrediction p = predict_ranging(sats.sat[j], r_ea_e, Vector3d::Zero(), 0.0, 0.0);
+    H.row(j) << p.d_rho_d_r, RangingPrediction::d_rho_d_clock;     // Groves (9.144)
+    Hv.row(j) << p.d_rate_d_v, RangingPrediction::d_rate_d_drift;
+    N.noalias() += H.row(j).transpose() * (H.row(j) / var.pseudorange[j]);
+    Nv.noalias() += Hv.row(j).transpose() * (Hv.row(j) / var.pseudo_range_rate[j]);
+  }
+  const Vector4d zero = Vector4d::Zero();
+  Vector4d unused;
+  if (!solve_normal(N, zero, unused, out.P_position_clock) || !solve_normal(Nv, zero, unused, out.P_velocity_drift))
+    return out;
+  for (int j = 0; j < sats.count; ++j) {
+    out.position_clock.col(j) = out.P_position_clock * H.row(j).transpose() / var.pseudorange[j];
+    out.velocity_drift.col(j) = out.P_velocity_drift * Hv.row(j).transpose() / var.pseudo_range_rate[j];
+  }
+  out.valid = true;
+  return out;
+}
+
 }  // namespace navmc::nav

@@ -356,6 +356,51 @@ TEST(LeastSquares, MonteCarloVelocityDriftCovarianceIsHtWHInverse) {
   expect_covariance(err, P);
 }
 
+TEST(LeastSquares, SensitivityIsTheSolversResponseToEachMeasurement) {
+  // Each satellite's pseudo-range (range rate) moved by +-d: the converged
+  // fix moves by the column of the sensitivity (central difference through
+  // the nonlinear solver), and a common error moves the clock alone.
+  const Scene s = make_scene(kLondon);
+  RangingVariances var = constant_variances(1.0, 1e-4);
+  for (std::size_t j = 0; j < kSigmaRho.size(); ++j) {
+    var.pseudorange[j] = kSigmaRho[j] * kSigmaRho[j];
+    var.pseudo_range_rate[j] = kSigmaRate[j] * kSigmaRate[j];
+  }
+  const LeastSquaresSensitivity g = least_squares_sensitivity(s.sats, s.r_ea_e, var);
+  ASSERT_TRUE(g.valid);
+  EXPECT_LT(test::relative_difference(g.P_position_clock, independent_covariance(s, var.pseudorange)), 1e-4);
+  EXPECT_LT(test::relative_difference(g.P_velocity_drift, independent_covariance(s, var.pseudo_range_rate)), 1e-4);
+  LeastSquaresOptions tight;
+  tight.tolerance = 1e-6;  // [m] (|r| ~ 6.4e6 m: near the rounding of the position)
+  auto solve = [&](const RangingMeasurements& z) {
+    const LeastSquaresFix f = least_squares_fix(s.sats, z, var, {}, tight);
+    EXPECT_TRUE(f.converged);
+    Eigen::Matrix<double, 8, 1> x;
+    x << f.r_ea_e, f.clock_offset, f.v_ea_e, f.clock_drift;
+    return x;
+  };
+  const RangingMeasurements exact = exact_measurements(s);
+  constexpr double d_rho = 10.0, d_rate = 0.5;  // [m], [m/s]
+  for (int j = 0; j < s.sats.count; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    RangingMeasurements up = exact, down = exact;
+    up.pseudorange[u] += d_rho;
+    down.pseudorange[u] -= d_rho;
+    const Eigen::Matrix<double, 8, 1> dr = (solve(up) - solve(down)) / (2.0 * d_rho);
+    EXPECT_LT((dr.head<4>() - g.position_clock.col(j)).norm(), 1e-5) << "pseudo-range of satellite " << j;
+    up = exact;
+    down = exact;
+    up.pseudo_range_rate[u] += d_rate;
+    down.pseudo_range_rate[u] -= d_rate;
+    const Eigen::Matrix<double, 8, 1> dv = (solve(up) - solve(down)) / (2.0 * d_rate);
+    EXPECT_LT((dv.tail<4>() - g.velocity_drift.col(j)).norm(), 1e-5) << "range rate of satellite " << j;
+  }
+  const Eigen::Vector4d common = g.position_clock.leftCols(s.sats.count).rowwise().sum();
+  EXPECT_LT((common - Eigen::Vector4d(0, 0, 0, 1)).norm(), 1e-9);
+  EXPECT_TRUE(g.position_clock.rightCols(kMaxSatellites - s.sats.count).isZero(0.0));
+  EXPECT_FALSE(least_squares_sensitivity(make_scene(kLondon, 3).sats, s.r_ea_e, var).valid);
+}
+
 // ---------------------------------------------------------------- no allocation per epoch
 
 TEST(LeastSquares, NoHeapAllocationPerEpoch) {
