@@ -35,6 +35,12 @@ endif()
 # job). Measured 2026-12-22, GCC 12, docs/PERFORMANCE.md "Build time".
 target_compile_options(navmc_options INTERFACE
   "$<$<CXX_COMPILER_ID:GNU>:--param=ggc-min-expand=100;--param=ggc-min-heapsize=1048576>")
+# Eigen's own OpenMP threads off: navmc parallelizes over trials and sweep
+# points. Eigen otherwise splits each large dynamic product of the covariance
+# analysis over the OpenMP threads, and on 2 cores the budget of
+# trade-elevation-mask (147 x 147 per source) spent 57% of its time in
+# libgomp waiting (perf, 2026-12-22).
+target_compile_definitions(navmc_options INTERFACE EIGEN_DONT_PARALLELIZE)
 if(NAVMC_SANITIZE)
   target_compile_options(navmc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(navmc_options INTERFACE -fsanitize=address,undefined)

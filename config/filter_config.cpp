@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "config/rates.hpp"
 #include "config/sensors_config.hpp"
 #include "config/vehicle_config.hpp"
+#include "sim/gnss/ranging_errors.hpp"
 
 namespace navmc::app {
 namespace {
@@ -110,6 +112,18 @@ void parse_model(const Node& model, const engine::Scenario& s, engine::FilterSpe
   spec.model_imu = parse_imu(model["imu"]);
   spec.model_gnss =
       model.get("gnss") ? parse_gnss(model["gnss"], std::filesystem::path(s.source_file).parent_path().string()) : s.gnss;
+  if (const auto g = model.get("gnss"); g && spec.model_gnss.enabled && spec.model_gnss.uses_satellites()) {
+    // The receiver weights each satellite by the inverse of the variance it
+    // believes ((H^T W H)^-1, nav/gnss/least_squares.hpp): a zero variance
+    // leaves it without a fix at every epoch.
+    const sim::RangingErrorSpec& r = spec.model_gnss.ranging;
+    if (!(r.range_rate_noise_sigma > 0.0))
+      g->fail("a least-squares receiver weights each range rate by 1 / range_rate_noise^2: the filter's "
+              "range_rate_noise must be > 0 (filter.model.gnss, or gnss when matched)");
+    if (!(sim::pseudorange_variance(r, 0.5 * std::numbers::pi) > 0.0))
+      g->fail("a least-squares receiver weights each pseudo-range by 1 / its variance: give the filter's model "
+              "at least one of signal_in_space, ionosphere, troposphere, code_noise, multipath above 0");
+  }
   spec.model_initial = parse_initial_errors(model.get("initial_errors"));
   if (!(std::abs(spec.model_imu.rate_hz - s.imu.rate_hz) <= 1e-9 * s.imu.rate_hz))
     model["imu"].fail("the filter's IMU rate must equal the IMU's rate");

@@ -11,12 +11,16 @@
 #include "engine/capacity.hpp"
 #include "engine/step_loop.hpp"
 #include "engine/gnss_update.hpp"
+#include "engine/gnss_sky.hpp"
 #include "nav/aiding/land_vehicle.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/filter/ins_gnss_filter.hpp"
+#include "nav/gnss/least_squares.hpp"
 #include "nav/gnss/loosely_coupled.hpp"
 #include "nav/ins/error_model.hpp"
+#include "sim/gnss/constellation.hpp"
 #include "sim/gnss/gnss_model.hpp"
+#include "sim/gnss/ranging_errors.hpp"
 #include "sim/vehicle/vehicle_model.hpp"
 
 namespace navmc::engine {
@@ -52,6 +56,43 @@ bool has_vehicle(const Scenario& s) { return nav::state_layout(s.filter.options)
 // Index of the filter's applied sensor estimate (N - 9 states) in y.
 int applied_index(const Scenario& s) { return kVeh + (has_vehicle(s) ? 3 : 0); }
 
+// The per-satellite ranging errors of a receiver's own fix (gnss.solution:
+// least_squares), as the truth draws them (sim/gnss/ranging_errors.hpp): for
+// every satellite of the constellation one state per term that is on, at
+// the end of y. A term's state is restarted, uncorrelated with the rest of
+// y, when its satellite starts a pass (absent from the previous epoch).
+enum PassTerm { kSis, kIono, kTropo, kMultipath, kPassTerms };
+struct PassStates {
+  int first = 0;       // index in y of the first satellite's first state
+  int terms = 0;       // terms that are on, states per satellite
+  int satellites = 0;  // satellites of the constellation
+  std::array<int, kPassTerms> offset{{-1, -1, -1, -1}};  // term -> offset in a satellite's block (-1: off)
+  std::array<int, sim::kMaxSatelliteId> slot{};          // id -> satellite block (-1: not in the constellation)
+  int size() const { return terms * satellites; }
+  int index(int id, int term) const { return first + slot[static_cast<std::size_t>(id)] * terms + offset[static_cast<std::size_t>(term)]; }
+};
+
+PassStates pass_states(const Scenario& s, int first) {
+  PassStates p;
+  p.first = first;
+  p.slot.fill(-1);
+  if (!s.gnss.enabled || !s.gnss.uses_satellites()) return p;
+  const sim::RangingErrorSpec& r = s.gnss.ranging;
+  const double sigma[kPassTerms] = {r.sis_sigma, r.zenith_iono_sigma, r.zenith_tropo_sigma, r.multipath.sigma};
+  for (int t = 0; t < kPassTerms; ++t)
+    if (sigma[t] > 0.0) p.offset[static_cast<std::size_t>(t)] = p.terms++;
+  nav::SatelliteSet all;
+  sim::satellites_at(s.gnss.constellation, 0.0, all);
+  for (int i = 0; i < all.count; ++i) p.slot[static_cast<std::size_t>(all.sat[static_cast<std::size_t>(i)].id)] = p.satellites++;
+  return p;
+}
+
+// The joint state's size: the truth, the applied estimate, the pass states.
+int joint_size(const Scenario& s) {
+  return applied_index(s) + nav::state_layout(s.filter.options).size - 9 +
+         pass_states(s, 0).size();
+}
+
 // The white noise one source puts on each land-vehicle row (per output).
 struct AidVariances {
   double odometer = 0.0;         // [m^2/s^2]
@@ -81,6 +122,9 @@ struct Source {
   Vector3d pos_var_ned = Vector3d::Zero();  // white GNSS position noise [m^2]
   Vector3d vel_var_ned = Vector3d::Zero();  // white GNSS velocity noise [m^2/s^2]
   AidVariances aid;                         // white noise of the land-vehicle rows
+  std::array<double, kPassTerms> pass_var{};  // variance of a pass state at the start of its pass
+  double code_var = 0.0;                      // white pseudo-range noise per satellite [m^2]
+  double rate_var = 0.0;                      // white range-rate noise per satellite [m^2/s^2]
 };
 
 Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
@@ -95,7 +139,7 @@ struct Triad {
 // The sources of the scenario (non-zero terms only), and the deterministic
 // initial y of the terms' fixed values (mean0).
 std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_n0, bool fuse_velocity,
-                                  VectorXd& mean0) {
+                                  const PassStates& pass, VectorXd& mean0) {
   const int S = n - 9;
   const double dt = 1.0 / s.imu.rate_hz;
   std::vector<Source> out;
@@ -224,7 +268,38 @@ std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_
       out.push_back(std::move(src));
     }
   }
-  if (s.gnss.enabled) {
+  if (s.gnss.enabled && s.gnss.uses_satellites()) {
+    // The receiver's fix: each pass term a state per satellite, the white
+    // code and range-rate noise through the fix's sensitivity. The receiver
+    // clock is a common error of every satellite: the fix's clock takes it
+    // whole (nav::LeastSquaresSensitivity), so it is no source of the fix.
+    const sim::RangingErrorSpec& r = s.gnss.ranging;
+    const std::pair<const char*, double> terms[kPassTerms] = {{"gnss.signal_in_space", r.sis_sigma},
+                                                              {"gnss.ionosphere", r.zenith_iono_sigma},
+                                                              {"gnss.troposphere", r.zenith_tropo_sigma},
+                                                              {"gnss.multipath", r.multipath.sigma}};
+    for (int t = 0; t < kPassTerms; ++t) {
+      if (pass.offset[static_cast<std::size_t>(t)] < 0) continue;
+      const double sigma = terms[t].second;
+      Source src = make(terms[t].first, false, 0);
+      src.pass_var[static_cast<std::size_t>(t)] = sigma * sigma;
+      if (t == kMultipath)  // Gauss-Markov: PSD 2 sigma^2 / T drives each satellite's state
+        for (int b = 0; b < pass.satellites; ++b)
+          src.sensor_psd(pass.first + b * pass.terms + pass.offset[kMultipath] - 9) =
+              2.0 * sigma * sigma / r.multipath.correlation_time;
+      out.push_back(std::move(src));
+    }
+    if (r.code_noise_sigma > 0.0) {
+      Source src = make("gnss.code_noise", false, 0);
+      src.code_var = r.code_noise_sigma * r.code_noise_sigma;
+      out.push_back(std::move(src));
+    }
+    if (fuse_velocity && r.range_rate_noise_sigma > 0.0) {
+      Source src = make("gnss.range_rate_noise", false, 0);
+      src.rate_var = r.range_rate_noise_sigma * r.range_rate_noise_sigma;
+      out.push_back(std::move(src));
+    }
+  } else if (s.gnss.enabled) {
     if (!s.gnss.position_noise.isZero()) {
       Source src = make("gnss.position_noise", false, 0);
       src.pos_var_ned = sq(s.gnss.position_noise);
@@ -263,6 +338,9 @@ Source total_source(const std::vector<Source>& sources, int n) {
     t.pos_var_ned += s.pos_var_ned;
     t.vel_var_ned += s.vel_var_ned;
     t.aid.add(s.aid);
+    for (int k = 0; k < kPassTerms; ++k) t.pass_var[static_cast<std::size_t>(k)] += s.pass_var[static_cast<std::size_t>(k)];
+    t.code_var += s.code_var;
+    t.rate_var += s.rate_var;
   }
   return t;
 }
@@ -272,15 +350,19 @@ struct Transition {
   Matrix9d A;
   MatrixXd B;  // 9 x (n - 9)
   VectorXd d;  // n - 9
-  MatrixXd dd;  // d d^T
+  std::vector<Eigen::Index> decaying;  // sensor states with d != 1 (the rest keep Yss)
   VectorXd fs;  // n - 9: diagonal of the continuous dynamics
+  Eigen::Index nb = 0;  // B's leading columns that may be non-zero (the pass states have no dynamics coupling)
 };
 
 // The covariance of each source (and of the total) and the mean, propagated together.
 class JointPropagation {
  public:
-  JointPropagation(int n, std::vector<Source> sources, bool budget, const VectorXd& mean0)
-      : n_(n), sources_(std::move(sources)), mean_(mean0) {
+  // gain_rows: the rows of y a gain reaches (the navigation errors and the
+  // filter's applied estimate; the truth's states are not estimated).
+  JointPropagation(int n, std::vector<Source> sources, bool budget, const VectorXd& mean0,
+                   std::array<std::pair<Eigen::Index, Eigen::Index>, 2> gain_rows)
+      : n_(n), sources_(std::move(sources)), mean_(mean0), gain_rows_(gain_rows) {
     total_ = total_source(sources_, n);
     Y_total_ = total_.Y0;
     if (budget)
@@ -322,23 +404,14 @@ class JointPropagation {
     transform(mean_, Phi);
   }
 
-  // y <- y + GK z, z = Hy y + v (v: each source's white GNSS noise, R_e).
-  void update(const MatrixXd& GK, const MatrixXd& Hy, const Matrix3d& C_n_e) {
-    const int m = static_cast<int>(Hy.rows());
-    auto R_of = [&](const Source& s) {
-      MatrixXd R = MatrixXd::Zero(m, m);
-      R.topLeftCorner(3, 3) = C_n_e * s.pos_var_ned.asDiagonal() * C_n_e.transpose();
-      if (m == 6) R.bottomRightCorner(3, 3) = C_n_e * s.vel_var_ned.asDiagonal() * C_n_e.transpose();
-      return R;
-    };
+  // y <- y + GK z, z = Hy y + v (v: each source's white noise, covariance R_of(source)).
+  template <class Covariance>
+  void update(const MatrixXd& GK, const MatrixXd& Hy, Covariance&& R_of) {
     auto update_full = [&](MatrixXd& Y, const Source& s) {
       const MatrixXd W = Y * Hy.transpose();     // n x m
       MatrixXd M = Hy * W;                        // m x m
       M += R_of(s);
-      const MatrixXd V = GK * M;                  // n x m
-      Y.noalias() += GK * W.transpose();
-      Y.noalias() += W * GK.transpose();
-      Y.noalias() += V * GK.transpose();
+      gain_update(Y, GK, W, M);
     };
     update_full(Y_total_, total_);
     for (std::size_t i = 0; i < sources_.size(); ++i) {
@@ -360,9 +433,7 @@ class JointPropagation {
     auto update_full = [&](MatrixXd& Y, const Source& s) {
       const VectorXd w = Y * hy.transpose();  // n
       const double m = hy.dot(w) + r_of(s);
-      Y.noalias() += gk * w.transpose();
-      Y.noalias() += w * gk.transpose();
-      Y.noalias() += (m * gk) * gk.transpose();
+      gain_update(Y, gk, w, Eigen::Matrix<double, 1, 1>::Constant(m));
     };
     update_full(Y_total_, total_);
     for (std::size_t i = 0; i < sources_.size(); ++i) {
@@ -374,6 +445,24 @@ class JointPropagation {
       }
     }
     mean_ += gk * hy.dot(mean_);
+  }
+
+  // State i, pass term `term`, starts a new pass: uncorrelated with the rest
+  // of y, with each source's variance of that term, zero mean.
+  void start_pass(Eigen::Index i, int term) {
+    auto restart = [i](MatrixXd& Y, double var) {
+      Y.row(i).setZero();
+      Y.col(i).setZero();
+      Y(i, i) = var;
+    };
+    restart(Y_total_, total_.pass_var[static_cast<std::size_t>(term)]);
+    for (std::size_t k = 0; k < sources_.size(); ++k) {
+      if (sources_[k].low_rank)
+        L_[k].row(i).setZero();  // (zero already: no random constant reaches a pass state)
+      else
+        restart(L_[k], sources_[k].pass_var[static_cast<std::size_t>(term)]);
+    }
+    mean_(i) = 0.0;
   }
 
   const MatrixXd& total() const { return Y_total_; }
@@ -398,6 +487,25 @@ class JointPropagation {
   }
 
  private:
+  // Y <- Y + G W^T + W G^T + G M G^T (G: n x m, zero outside gain_rows_;
+  // W = Y Hy^T and M = Hy W + R of the Y before the update), touching only
+  // the rows and columns the gain reaches.
+  template <class Gain, class Cross, class Innovation>
+  void gain_update(MatrixXd& Y, const Gain& G, const Cross& W, const Innovation& M) const {
+    for (const auto& [r0, len] : gain_rows_) {
+      if (len == 0) continue;
+      Y.middleRows(r0, len).noalias() += G.middleRows(r0, len) * W.transpose();
+    }
+    for (const auto& [c0, len] : gain_rows_) {
+      if (len == 0) continue;
+      Y.middleCols(c0, len).noalias() += W * G.middleRows(c0, len).transpose();
+    }
+    for (const auto& [r0, lr] : gain_rows_)
+      for (const auto& [c0, lc] : gain_rows_) {
+        if (lr == 0 || lc == 0) continue;
+        Y.block(r0, c0, lr, lc).noalias() += G.middleRows(r0, lr) * M * G.middleRows(c0, lc).transpose();
+      }
+  }
   static void add_noise(MatrixXd& Y, const Source& s, const Matrix3d& C, double c, const VectorXd& sensor) {
     Y.block<3, 3>(nav::ix::att, nav::ix::att).noalias() += c * (C * s.gyro_psd.asDiagonal() * C.transpose());
     Y.block<3, 3>(nav::ix::vel, nav::ix::vel).noalias() += c * (C * s.accel_psd.asDiagonal() * C.transpose());
@@ -407,23 +515,25 @@ class JointPropagation {
   // Ynn' = X A^T + Z B^T, Yns' = Z D, Yss' = D Yss D.
   void congruence(MatrixXd& Y, const Transition& Phi) {
     const Eigen::Index S = n_ - 9;
+    const Eigen::Index b = Phi.nb;
     X_.noalias() = Phi.A * Y.topLeftCorner(9, 9);
-    X_.noalias() += Phi.B * Y.bottomLeftCorner(S, 9);
+    X_.noalias() += Phi.B.leftCols(b) * Y.block(9, 0, b, 9);
     Z_.noalias() = Phi.A * Y.topRightCorner(9, S);
-    Z_.noalias() += Phi.B * Y.bottomRightCorner(S, S);
+    Z_.noalias() += Phi.B.leftCols(b) * Y.block(9, 9, b, S);
     Matrix9d nn;
     nn.noalias() = X_ * Phi.A.transpose();
     nn.noalias() += Z_ * Phi.B.transpose();
     Y.topLeftCorner(9, 9) = 0.5 * (nn + nn.transpose());
     Y.topRightCorner(9, S) = Z_ * Phi.d.asDiagonal();
     Y.bottomLeftCorner(S, 9) = Y.topRightCorner(9, S).transpose();
-    Y.bottomRightCorner(S, S).array() *= Phi.dd.array();
+    for (const Eigen::Index i : Phi.decaying) Y.row(9 + i).tail(S) *= Phi.d(i);  // Yss' = D Yss D
+    for (const Eigen::Index i : Phi.decaying) Y.col(9 + i).tail(S) *= Phi.d(i);
   }
   // L <- Phi L (a factor or a vector).
   template <class M>
   void transform(M& L, const Transition& Phi) {
     const Eigen::Index S = n_ - 9;
-    const MatrixXd top = Phi.A * L.topRows(9) + Phi.B * L.bottomRows(S);
+    const MatrixXd top = Phi.A * L.topRows(9) + Phi.B.leftCols(Phi.nb) * L.middleRows(9, Phi.nb);
     L.bottomRows(S) = Phi.d.asDiagonal() * L.bottomRows(S);
     L.topRows(9) = top;
   }
@@ -434,6 +544,7 @@ class JointPropagation {
   MatrixXd Y_total_;
   std::vector<MatrixXd> L_;  // per source: factor (low rank) or covariance
   VectorXd mean_;
+  std::array<std::pair<Eigen::Index, Eigen::Index>, 2> gain_rows_;  // (first, count) of each block
   MatrixXd X_, Z_;
 };
 
@@ -454,8 +565,9 @@ struct QuantityMap {
 
 std::vector<std::string> error_sources(const Scenario& s) {
   VectorXd mean0;
+  const int n = joint_size(s);
   const std::vector<Source> src =
-      build_sources(s, applied_index(s) + 6, Matrix3d::Identity(), fuses_velocity(s), mean0);
+      build_sources(s, n, Matrix3d::Identity(), fuses_velocity(s), pass_states(s, n - pass_states(s, 0).size()), mean0);
   std::vector<std::string> names;
   for (const Source& x : src) names.push_back(x.name);
   return names;
@@ -465,10 +577,10 @@ void check_covariance_scenario(const Scenario& s) {
   if (s.filter.options.discretization == nav::Discretization::van_loan)
     throw std::invalid_argument(
         "filter.discretization: van_loan is not available to the covariance analysis; use trapezoidal");
-  if (s.gnss.enabled && s.gnss.uses_satellites())
+  if (s.gnss.enabled && nav::state_layout(s.filter.options).clk >= 0)
     throw std::invalid_argument(
-        "gnss.solution: least_squares is not available to the covariance analysis yet (its fixes carry "
-        "per-satellite errors correlated over time); use method: monte_carlo");
+        "filter.integration: tightly_coupled is not available to the covariance analysis yet; use method: "
+        "monte_carlo (a least-squares receiver's fixes are: gnss.solution: least_squares with loose coupling)");
   if (s.filter.aiding.stationary_updates() && s.filter.aiding.detection == StationaryDetection::imu)
     throw std::invalid_argument(
         "filter.aiding.stationary.detection: imu is not available to the covariance analysis (it has no IMU "
@@ -533,9 +645,10 @@ class CovarianceRun {
   CovarianceRun(const Scenario& s, const sim::Truth& truth, const CovarianceOptions& opt, int epochs,
                 CovarianceResult& res)
       : s_(s), truth_(truth), res_(res), beliefs_(filter_beliefs(s)), Lf_(nav::state_layout(beliefs_.config)),
-        S_f_(Lf_.size - 9), applied_(applied_index(s)), n_(applied_ + S_f_), dt_(1.0 / s.imu.rate_hz),
+        S_f_(Lf_.size - 9), applied_(applied_index(s)), pass_(pass_states(s, applied_ + S_f_)),
+        n_(applied_ + S_f_ + pass_.size()), dt_(1.0 / s.imu.rate_hz),
         method_(beliefs_.config.discretization), C_b_v_true_(nav::mounting_dcm(s.vehicle.mounting_value)),
-        filter_(make_filter(truth, beliefs_, Lf_)), joint_(make_joint(opt)) {
+        sky_(make_gnss_sky(s, truth)), filter_(make_filter(truth, beliefs_, Lf_)), joint_(make_joint(opt)) {
     // Filter sensor state j (index 9 + j) -> the truth state of the same term.
     to_truth_.assign(static_cast<std::size_t>(S_f_), 0);
     auto map_block = [&](int f, int t, int len) {
@@ -580,11 +693,21 @@ class CovarianceRun {
     Phi_.B = MatrixXd::Zero(9, n_ - 9);
     Phi_.d = VectorXd::Ones(n_ - 9);
     Phi_.fs = VectorXd::Zero(n_ - 9);
+    Phi_.nb = pass_.first - 9;
+    // The multipath states decay with the truth's correlation time; the other pass terms are constant.
+    if (pass_.offset[kMultipath] >= 0)
+      for (int b = 0; b < pass_.satellites; ++b)
+        Phi_.fs(pass_.first + b * pass_.terms + pass_.offset[kMultipath] - 9) =
+            -1.0 / s.gnss.ranging.multipath.correlation_time;
+    last_call_.fill(-2);
     Fns_ = MatrixXd::Zero(9, n_ - 9);
   }
 
-  bool gnss_epoch(std::int64_t k, double, int, bool) {
-    update(k);
+  bool gnss_epoch(std::int64_t k, double, int j, bool) {
+    if (s_.gnss.uses_satellites())
+      satellite_update(k, j);
+    else
+      update(k);
     return true;
   }
   bool aid_epoch(std::int64_t k, int, const AidsDue& due, bool) {
@@ -622,16 +745,21 @@ class CovarianceRun {
     const nav::Geodetic g0 = nav::ecef_to_geodetic(truth_.state(0).r_eb_e);
     VectorXd mean0;
     std::vector<Source> sources =
-        build_sources(s_, n_, nav::C_e_n(g0.latitude, g0.longitude), beliefs_.fuse_velocity, mean0);
+        build_sources(s_, n_, nav::C_e_n(g0.latitude, g0.longitude), beliefs_.fuse_velocity, pass_, mean0);
     if (opt.budget)
       for (const Source& x : sources) res_.sources.push_back(x.name);
-    return JointPropagation(n_, std::move(sources), opt.budget, mean0);
+    return JointPropagation(n_, std::move(sources), opt.budget, mean0, {{{0, 9}, {applied_, S_f_}}});
   }
 
   // The joint system over the block the filter's covariance propagation closed.
   void flush();
   // The GNSS fix at step k: the filter's update and the joint update with its gain.
   void update(std::int64_t k);
+  // The receiver's own fix at step k, GNSS epoch j (gnss.solution: least_squares).
+  void satellite_update(std::int64_t k, int j);
+  // The fix just fused at step k (antenna at r, v): Hy_, the truth's rows on
+  // y without the receiver's error terms, and GK_, the filter's gain on y.
+  void fix_rows(std::int64_t k, const Vector3d& r, const Vector3d& v);
   // Epoch e of the result at step k.
   void record(std::int64_t k, int e);
   // The truth's specific force over the IMU interval that ends at step k
@@ -662,6 +790,7 @@ class CovarianceRun {
   nav::StateLayout Lf_;
   int S_f_;      // the filter's sensor (and clock, vehicle, consider) states [-]
   int applied_;  // index of the filter's applied estimate in y
+  PassStates pass_;  // the receiver's per-satellite error states (after the applied estimate)
   int n_;        // states of the joint system y [-]
   double dt_;
   nav::Discretization method_;
@@ -669,6 +798,12 @@ class CovarianceRun {
   std::vector<sim::StationaryInterval> stationary_;  // the truth's (ZUPT, ZARU: detection scenario)
   sim::StationaryCursor truth_stationary_{stationary_};
   std::vector<Row> rows_;  // the filter's rows of one aid update (RowObserver)
+  GnssSky sky_;            // the satellites of each GNSS epoch (least_squares), as the trial's
+  std::array<std::int64_t, sim::kMaxSatelliteId> last_call_{};  // per id: the last epoch call that saw it
+  std::int64_t calls_ = 0;  // GNSS epoch calls so far (the receiver's measure calls)
+  nav::SatelliteSet visible_;
+  std::array<double, nav::kMaxSatellites> elevations_{};
+  nav::RangingVariances variances_{};
   nav::InsGnssFilter<N> filter_;
   JointPropagation joint_;
   std::vector<int> to_truth_;
@@ -698,7 +833,7 @@ void CovarianceRun<N>::flush() {
   }
   Phi_.fs.head(kTruthStates - 9) = Ft.fs;
   Phi_.fs.segment<3>(kCorr - 9).setConstant(tau_c_ > 0.0 ? -1.0 / tau_c_ : 0.0);
-  Phi_.fs.tail(S_f_) = fs_f_;
+  Phi_.fs.segment(applied_ - 9, S_f_) = fs_f_;
   Phi_.B = T * Fns_;
   if (method_ == nav::Discretization::trapezoidal) {  // + (F T)^2 / 2: Fnn Fns + Fns diag(fs)
     MatrixXd G = Ft.Fnn * Fns_;
@@ -706,7 +841,9 @@ void CovarianceRun<N>::flush() {
     Phi_.B += (0.5 * T * T) * G;
   }
   for (Eigen::Index i = 0; i < Phi_.fs.size(); ++i) Phi_.d(i) = Phi_.fs(i) == 0.0 ? 1.0 : std::exp(Phi_.fs(i) * T);
-  Phi_.dd = Phi_.d * Phi_.d.transpose();
+  Phi_.decaying.clear();
+  for (Eigen::Index i = 0; i < Phi_.d.size(); ++i)
+    if (Phi_.d(i) != 1.0) Phi_.decaying.push_back(i);
   joint_.predict(Phi_, ins.C_b_e, T, method_);
   acc_.reset();
 }
@@ -726,6 +863,87 @@ void CovarianceRun<N>::update(std::int64_t k) {
   const nav::Geodetic ga = nav::ecef_to_geodetic(filter_.solution().r_eb_e);
   const Matrix3d C_n_e = nav::C_e_n(ga.latitude, ga.longitude).transpose();  // NED -> ECEF
   (void)fuse_gnss_fix<N>(filter_, beliefs_, r, v);
+  fix_rows(k, r, v);
+  Hy_.block(0, kCorr, 3, 3) = C_n_e;
+  joint_.update(GK_, Hy_, [&](const Source& src) {
+    const Eigen::Index m = Hy_.rows();
+    MatrixXd R = MatrixXd::Zero(m, m);
+    R.topLeftCorner(3, 3) = C_n_e * src.pos_var_ned.asDiagonal() * C_n_e.transpose();
+    if (m == 6) R.bottomRightCorner(3, 3) = C_n_e * src.vel_var_ned.asDiagonal() * C_n_e.transpose();
+    return R;
+  });
+  ++res_.updates;
+}
+
+template <int N>
+void CovarianceRun<N>::satellite_update(std::int64_t k, int j) {
+  filter_.flush_covariance();
+  flush();
+  sky_.visible(j, visible_, elevations_);
+  // A satellite absent from the previous epoch starts a pass, as in RangingReceiver::measure.
+  for (int i = 0; i < visible_.count; ++i) {
+    const int id = visible_.sat[static_cast<std::size_t>(i)].id;
+    if (last_call_[static_cast<std::size_t>(id)] != calls_ - 1)
+      for (int t = 0; t < kPassTerms; ++t)
+        if (pass_.offset[static_cast<std::size_t>(t)] >= 0) joint_.start_pass(pass_.index(id, t), t);
+    last_call_[static_cast<std::size_t>(id)] = calls_;
+  }
+  ++calls_;
+  // No fix below 4 satellites or above the PDOP mask (sim::SatelliteFixReceiver).
+  if (visible_.count < 4 || !(sky_.dop[static_cast<std::size_t>(j)].pdop <= s_.gnss.pdop_mask)) return;
+  const sim::RangingErrorSpec& believed = s_.filter.model_gnss.ranging;
+  for (int i = 0; i < visible_.count; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    variances_.pseudorange[u] = sim::pseudorange_variance(believed, elevations_[u]);
+    variances_.pseudo_range_rate[u] = sim::pseudo_range_rate_variance(believed);
+  }
+  const nav::NavState T = truth_.state(k);
+  const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
+  const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);
+  const Vector3d v = sim::antenna_velocity(T, w, s_.gnss.lever_arm_b);
+  // The fix's error, linearized: the sensitivity of the epoch's geometry at
+  // the true antenna applied to each satellite's range errors.
+  const nav::LeastSquaresSensitivity g = nav::least_squares_sensitivity(visible_, r, v, variances_);
+  if (!g.valid) return;
+  sim::GnssFix fix;
+  fix.time = truth_.time(k);
+  fix.r_ea_e = r;
+  fix.v_ea_e = v;
+  fix.R_position_e = g.P_position_clock.topLeftCorner<3, 3>();
+  fix.R_velocity_e = g.P_velocity_drift.topLeftCorner<3, 3>();
+  fix.has_velocity = true;
+  (void)fuse_receiver_fix<N>(filter_, beliefs_, fix);
+  fix_rows(k, r, v);
+  // Each satellite's pseudo-range error into the fix: position rows, and the
+  // velocity rows through the position the velocity is solved at.
+  const Eigen::Index m = Hy_.rows();
+  Eigen::Matrix<double, 6, nav::kMaxSatellites> fix_of_range;
+  fix_of_range.topRows<3>() = g.position_clock.topRows<3>();
+  fix_of_range.bottomRows<3>() = g.velocity_drift_per_position.topRows<3>() * g.position_clock.topRows<3>();
+  for (int i = 0; i < visible_.count; ++i) {
+    const int id = visible_.sat[static_cast<std::size_t>(i)].id;
+    const double el = elevations_[static_cast<std::size_t>(i)];
+    // d rho_j per unit of each pass state: the zenith delays mapped by elevation (Groves 9.79, 9.80)
+    const double per_unit[kPassTerms] = {1.0, sim::iono_mapping(el), sim::tropo_mapping(el), 1.0};
+    for (int t = 0; t < kPassTerms; ++t)
+      if (pass_.offset[static_cast<std::size_t>(t)] >= 0)
+        Hy_.block(0, pass_.index(id, t), m, 1) = per_unit[t] * fix_of_range.col(i).head(m);
+  }
+  const Eigen::Index count = visible_.count;
+  // The white noise: code noise through both rows (the velocity is solved at the position), range-rate noise.
+  const MatrixXd Gr = fix_of_range.topRows(m).leftCols(count), Gv = g.velocity_drift.topRows<3>().leftCols(count);
+  const MatrixXd GGr = Gr * Gr.transpose();
+  const Matrix3d GGv = Gv * Gv.transpose();
+  joint_.update(GK_, Hy_, [&](const Source& src) {
+    MatrixXd R = src.code_var * GGr;
+    if (m == 6) R.bottomRightCorner(3, 3) += src.rate_var * GGv;
+    return R;
+  });
+  ++res_.updates;
+}
+
+template <int N>
+void CovarianceRun<N>::fix_rows(std::int64_t k, const Vector3d& r, const Vector3d& v) {
   const int m = filter_.last_update_dim();
   // The truth's measurement matrix on the 48-state layout, at the filter's INS.
   const nav::NavState& ins = filter_.ins();
@@ -740,7 +958,6 @@ void CovarianceRun<N>::update(std::int64_t k) {
     H48.topRows<3>() = nav::position_measurement<kTruthStates>(ins, s_.gnss.lever_arm_b, r, Matrix3d::Identity()).H;
   Hy_ = MatrixXd::Zero(m, n_);
   Hy_.leftCols(kTruthStates) = H48.topRows(m);
-  Hy_.block(0, kCorr, 3, 3) = C_n_e;
   for (int j = 0; j < S_f_; ++j) {
     const int t = to_truth_[static_cast<std::size_t>(j)];
     if (t >= 0) Hy_.col(applied_ + j) = -H48.topRows(m).col(t);
@@ -748,9 +965,7 @@ void CovarianceRun<N>::update(std::int64_t k) {
   const Eigen::Matrix<double, N, 6>& K = filter_.last_gain();
   GK_ = MatrixXd::Zero(n_, m);
   GK_.topRows(9) = -K.template topRows<9>().leftCols(m);
-  GK_.bottomRows(S_f_) = K.middleRows(9, S_f_).leftCols(m);  // (rows beyond the layout: the capacity's padding)
-  joint_.update(GK_, Hy_, C_n_e);
-  ++res_.updates;
+  GK_.middleRows(applied_, S_f_) = K.middleRows(9, S_f_).leftCols(m);  // (rows beyond the layout: the capacity's padding)
 }
 
 template <int N>
@@ -778,7 +993,7 @@ void CovarianceRun<N>::aid_rows(const MatrixXd& Hv, Update&& update, RowVariance
     const VectorXd& K = rows_[i].K;
     gk.setZero();
     gk.head(9) = -K.head(9);
-    gk.tail(S_f_) = K.segment(9, S_f_);  // (rows beyond the layout: the capacity's padding)
+    gk.segment(applied_, S_f_) = K.segment(9, S_f_);  // (rows beyond the layout: the capacity's padding)
     joint_.update_row(gk, hy, [&](const Source& src) { return r_of(src, static_cast<int>(i)); });
   }
 }

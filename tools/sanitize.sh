@@ -20,7 +20,7 @@ BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
 # and SourcesAddUpToTheTotal, the trial in every Engine test, navmc run
 # --check in check_gate. SANITIZE_EXCLUDE=' ' (a space) runs everything.
 # No LSan suppressions: no leak was reported, libgomp's included.
-EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo|Covariance\.LandVehicleAidsAgreeWithMonteCarlo)\$}"
+EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo|Covariance\.LandVehicleAidsAgreeWithMonteCarlo|Covariance\.SatelliteFixesAgreeWithMonteCarlo|Covariance\.EachRangingSourceAloneAgreesWithMonteCarlo)\$}"
 ./tools/setup.sh
 # -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-capacity units of the
 # filter and the trial (cmake/StateSizes.cmake) dominate the build, and

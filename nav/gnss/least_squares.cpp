@@ -98,16 +98,18 @@ LeastSquaresFix least_squares_fix(const SatelliteSet& sats, const RangingMeasure
 }
 
 LeastSquaresSensitivity least_squares_sensitivity(const SatelliteSet& sats, const Vector3d& r_ea_e,
-                                                  const RangingVariances& var) {
+                                                  const Vector3d& v_ea_e, const RangingVariances& var) {
   if (sats.count < 0 || sats.count > kMaxSatellites)
     throw std::invalid_argument("least_squares_sensitivity: satellite count out of range");
   LeastSquaresSensitivity out;
   if (sats.count < 4) return out;
   Eigen::Matrix<double, kMaxSatellites, 4> H = Eigen::Matrix<double, kMaxSatellites, 4>::Zero(), Hv = H;
+  Eigen::Matrix<double, kMaxSatellites, 3> D = Eigen::Matrix<double, kMaxSatellites, 3>::Zero();  // d rho_dot / d r
   Matrix4d N = Matrix4d::Zero(), Nv = Matrix4d::Zero();
   for (int j = 0; j < sats.count; ++j) {
-    const RangingPrediction p = predict_ranging(sats.sat[j], r_ea_e, Vector3d::Zero(), 0.0, 0.0);
+    const RangingPrediction p = predict_ranging(sats.sat[j], r_ea_e, v_ea_e, 0.0, 0.0);
     H.row(j) << p.d_rho_d_r, RangingPrediction::d_rho_d_clock;     // Groves (9.144)
+    D.row(j) = p.d_rate_d_r;
     Hv.row(j) << p.d_rate_d_v, RangingPrediction::d_rate_d_drift;
     N.noalias() += H.row(j).transpose() * (H.row(j) / var.pseudorange[j]);
     Nv.noalias() += Hv.row(j).transpose() * (Hv.row(j) / var.pseudo_range_rate[j]);
@@ -120,6 +122,8 @@ LeastSquaresSensitivity least_squares_sensitivity(const SatelliteSet& sats, cons
     out.position_clock.col(j) = out.P_position_clock * H.row(j).transpose() / var.pseudorange[j];
     out.velocity_drift.col(j) = out.P_velocity_drift * Hv.row(j).transpose() / var.pseudo_range_rate[j];
   }
+  // the range rates predicted at r_ea_e + dr: rho_dot_j + D_j dr, so the solution moves by -velocity_drift D dr
+  out.velocity_drift_per_position = -out.velocity_drift * D;
   out.valid = true;
   return out;
 }

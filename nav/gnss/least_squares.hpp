@@ -73,22 +73,28 @@ struct LeastSquaresFix {
 /// (H^T W H)^-1 H^T W at a position, Groves (9.35) weighted, linearized. A
 /// pseudo-range error vector d_rho moves the solution (r_ea_e, clock offset)
 /// by position_clock * d_rho; a range-rate error vector d_rate moves (v_ea_e,
-/// clock drift) by velocity_drift * d_rate. A common error of every satellite
-/// (the receiver clock) goes into the clock alone: H's clock column is 1, so
-/// position_clock times the all-ones vector is (0, 0, 0, 1). Columns beyond
-/// the satellite count are zero. The covariances are those of the fix.
+/// clock drift) by velocity_drift * d_rate. The velocity is solved at the
+/// position fix, whose error dr moves each predicted range rate by
+/// d rho_dot_j / d r dr (the line of sight turns): (v_ea_e, drift) moves by
+/// velocity_drift_per_position * dr as well. A common error of every
+/// satellite (the receiver clock) goes into the clock alone: H's clock column
+/// is 1, so position_clock times the all-ones vector is (0, 0, 0, 1).
+/// Columns beyond the satellite count are zero. The covariances are those of
+/// the fix.
 struct LeastSquaresSensitivity {
   Eigen::Matrix<double, 4, kMaxSatellites> position_clock = Eigen::Matrix<double, 4, kMaxSatellites>::Zero();
   Eigen::Matrix<double, 4, kMaxSatellites> velocity_drift = Eigen::Matrix<double, 4, kMaxSatellites>::Zero();
+  Eigen::Matrix<double, 4, 3> velocity_drift_per_position = Eigen::Matrix<double, 4, 3>::Zero();  // [1/s]
   Eigen::Matrix4d P_position_clock = Eigen::Matrix4d::Zero();  // (H^T W H)^-1 [m^2]
   Eigen::Matrix4d P_velocity_drift = Eigen::Matrix4d::Zero();  // (H_v^T W_v H_v)^-1 [m^2/s^2]
   bool valid = false;  // false: fewer than 4 satellites or a singular geometry
 };
 
 /// The sensitivity of the fix of `satellites` at the antenna position r_ea_e
-/// [m] with the weights of `variances`. No heap allocation.
+/// [m] and velocity v_ea_e [m/s] with the weights of `variances`. No heap
+/// allocation.
 LeastSquaresSensitivity least_squares_sensitivity(const SatelliteSet& satellites, const Eigen::Vector3d& r_ea_e,
-                                                  const RangingVariances& variances);
+                                                  const Eigen::Vector3d& v_ea_e, const RangingVariances& variances);
 
 /// The fix from the first `satellites.count` satellites (count must equal
 /// measurements.count; variances > 0). Without convergence the position,

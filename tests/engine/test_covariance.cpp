@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -260,6 +261,66 @@ TEST(Covariance, LandVehicleAidsAgreeWithMonteCarlo) {
   expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "car: odometer, NHC, ZUPT");
 }
 
+TEST(Covariance, SatelliteFixSourcesAddUpToTheTotal) {
+  // A receiver's own least-squares fixes (issue 30): every per-satellite
+  // term through the fix's sensitivity, passes restarted as satellites set
+  // and rise behind the street's walls; the receiver clock is no source (the
+  // fix's clock takes it). SatelliteFixesAgreeWithMonteCarlo: against 1000
+  // trials, the Bonferroni criterion above.
+  const Analysed a = analyse("budget_ls.yaml");
+  for (const char* name : {"gnss.signal_in_space", "gnss.ionosphere", "gnss.troposphere", "gnss.multipath",
+                           "gnss.code_noise", "gnss.range_rate_noise"})
+    EXPECT_NE(std::find(a.r.sources.begin(), a.r.sources.end(), name), a.r.sources.end()) << name;
+  for (const std::string& name : a.r.sources) {
+    EXPECT_NE(name, "gnss.position_noise");  // the white fix noise of gnss.solution: fix is not this receiver's
+    EXPECT_NE(name, "gnss.receiver_clock");
+  }
+  EXPECT_GT(a.r.updates, 150);
+  double worst = 0.0;  // the sources add up to the total
+  for (const CovarianceQuantity& q : a.r.quantities)
+    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
+      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
+        double sum = 0.0;
+        for (const auto& b : q.budget) sum += b(k, c);
+        const double total = q.true_sigma(k, c) * q.true_sigma(k, c);
+        if (total > 0.0) worst = std::max(worst, std::abs(sum - total) / total);
+      }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Covariance, SatelliteFixesAgreeWithMonteCarlo) {
+  const Analysed a = analyse("budget_ls.yaml");
+  const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
+  expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "least-squares receiver");
+}
+
+TEST(Covariance, EachRangingSourceAloneAgreesWithMonteCarlo) {
+  // One ranging term at a time in the truth of budget_ls.yaml, the filter's
+  // beliefs unchanged: a constant per pass (the ionosphere, mapped by
+  // elevation) and the Gauss-Markov multipath. 400 trials each.
+  const std::string off_except = "gnss.signal_in_space=0 m";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"gnss.ionosphere", {"gnss.troposphere=0 m", "gnss.multipath={sigma: 0 m, correlation_time: 20 s}"}},
+      {"gnss.multipath", {"gnss.troposphere=0 m", "gnss.ionosphere=0 m"}}};
+  for (const auto& [source, set0] : cases) {
+    std::vector<std::string> set = set0;
+    set.push_back(off_except);
+    set.push_back("gnss.code_noise=0 m");
+    set.push_back("gnss.range_rate_noise=0 m/s");
+    set.push_back("imu={rate: 100 Hz, preset: ideal}");
+    set.push_back("initial_errors={attitude: 0 deg, velocity: 0 m/s, position: 0 m}");
+    set.push_back("filter.model.imu={rate: 100 Hz, preset: tactical}");
+    set.push_back("filter.model.initial_errors={attitude: [0.05 deg, 0.05 deg, 0.5 deg], velocity: 0.1 m/s, position: 2 m}");
+    // (merged over the truth's gnss: the believed terms given back one by one)
+    set.push_back("filter.model.gnss={signal_in_space: 1 m, ionosphere: 2 m, troposphere: 0.2 m, code_noise: 1 m, "
+                  "range_rate_noise: 0.02 m/s, multipath: {sigma: 1 m, correlation_time: 20 s}}");
+    const Analysed a = analyse("budget_ls.yaml", set);
+    ASSERT_EQ(a.r.sources, std::vector<std::string>{source});
+    const MonteCarlo mc = monte_carlo(a.s, a.truth, 400);
+    expect_matches_monte_carlo(a, mc, 0.001 / (2.0 * tests_per_case(false)), false, source);
+  }
+}
+
 TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
   // One source at a time under the same mismatched filter: a process the
   // filter models differently (bias instability), an unmodelled constant
@@ -358,4 +419,50 @@ TEST(Covariance, DISABLED_FalseFailureRateOverSeeds) {
   std::printf("over 20 seeds: MismatchedFilter failed %d (earlier statistic %d), EachSourceAlone failed %d (earlier %d)\n",
               failed_mismatched, old_mismatched, failed_each, old_each);
   EXPECT_EQ(failed_mismatched + failed_each, 0);
+}
+
+// Not run in CI (DISABLED_): the agreement of a scenario's covariance
+// analysis with its Monte Carlo over every output epoch, the figures of the
+// issue-30 criterion (docs/COVARIANCE.md): per NED component of position,
+// velocity and attitude, the share of epochs whose Monte-Carlo mean square
+// lies in the 99% chi-square interval of the predicted sigma^2 + mean^2, and
+// the share whose expected NEES lies in the 99% interval of the Monte-Carlo
+// ANEES. Run:
+//   NAVMC_AGREEMENT_SCENARIO=scenarios/car-odometer.yaml NAVMC_AGREEMENT_TRIALS=1000
+//     build/tests/test_covariance --gtest_also_run_disabled_tests --gtest_filter='*AgreementReport'
+TEST(Covariance, DISABLED_AgreementReport) {
+  const char* file = std::getenv("NAVMC_AGREEMENT_SCENARIO");
+  if (file == nullptr) GTEST_SKIP() << "set NAVMC_AGREEMENT_SCENARIO";
+  const char* trials_env = std::getenv("NAVMC_AGREEMENT_TRIALS");
+  const int T = trials_env ? std::atoi(trials_env) : 1000;
+  Analysed a;
+  a.s = app::load_scenario(file, {});
+  a.truth = sim::generate_truth(a.s.trajectory, a.s.imu.rate_hz, a.s.duration);
+  a.r = engine::covariance_analysis(a.s, a.truth);
+  const MonteCarlo mc = monte_carlo(a.s, a.truth, T);
+  const double lo = analysis::chi2_quantile(0.005, T) / T, hi = analysis::chi2_quantile(0.995, T) / T;
+  const double z = analysis::normal_quantile(0.995);
+  const auto K = static_cast<Eigen::Index>(a.r.time.size());
+  std::printf("%s, %d trials, %lld epochs (the first left out)\n", file, T, static_cast<long long>(K));
+  const ErrorGroup groups[3] = {ErrorGroup::position_ned, ErrorGroup::velocity_ned, ErrorGroup::attitude_ned};
+  for (int b = 0; b < 3; ++b) {
+    const CovarianceQuantity* q = a.r.find(groups[b]);
+    std::size_t gi = 0;
+    while (mc.names[gi] != engine::info(groups[b]).name) ++gi;
+    std::printf("  %-13s", std::string(engine::info(groups[b]).name).c_str());
+    for (int c = 0; c < 3; ++c) {
+      int in = 0;
+      for (Eigen::Index k = 1; k < K; ++k) {
+        const double pred = q->true_sigma(k, c) * q->true_sigma(k, c) + q->mean(k, c) * q->mean(k, c);
+        in += mc.ms[gi](k, c) >= lo * pred && mc.ms[gi](k, c) <= hi * pred;
+      }
+      std::printf(" %6.1f%%", 100.0 * in / static_cast<double>(K - 1));
+    }
+    int in = 0;
+    for (Eigen::Index k = 1; k < K; ++k) {
+      const double e = a.r.expected_nees[static_cast<std::size_t>(b)](k), m = mc.nees_mean(k, b);
+      in += std::abs(e - m) <= z * std::sqrt(mc.nees_var(k, b) / T);
+    }
+    std::printf("   expected NEES %6.1f%%\n", 100.0 * in / static_cast<double>(K - 1));
+  }
 }

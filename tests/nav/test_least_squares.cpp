@@ -366,7 +366,7 @@ TEST(LeastSquares, SensitivityIsTheSolversResponseToEachMeasurement) {
     var.pseudorange[j] = kSigmaRho[j] * kSigmaRho[j];
     var.pseudo_range_rate[j] = kSigmaRate[j] * kSigmaRate[j];
   }
-  const LeastSquaresSensitivity g = least_squares_sensitivity(s.sats, s.r_ea_e, var);
+  const LeastSquaresSensitivity g = least_squares_sensitivity(s.sats, s.r_ea_e, s.v_ea_e, var);
   ASSERT_TRUE(g.valid);
   EXPECT_LT(test::relative_difference(g.P_position_clock, independent_covariance(s, var.pseudorange)), 1e-4);
   EXPECT_LT(test::relative_difference(g.P_velocity_drift, independent_covariance(s, var.pseudo_range_rate)), 1e-4);
@@ -388,6 +388,10 @@ TEST(LeastSquares, SensitivityIsTheSolversResponseToEachMeasurement) {
     down.pseudorange[u] -= d_rho;
     const Eigen::Matrix<double, 8, 1> dr = (solve(up) - solve(down)) / (2.0 * d_rho);
     EXPECT_LT((dr.head<4>() - g.position_clock.col(j)).norm(), 1e-5) << "pseudo-range of satellite " << j;
+    // ... and the velocity, solved at the moved position
+    const Eigen::Vector4d dv_dr = g.velocity_drift_per_position * g.position_clock.col(j).head<3>();
+    EXPECT_LT((dr.tail<4>() - dv_dr).norm(), 1e-8 + 1e-3 * dv_dr.norm()) << "velocity from the pseudo-range of satellite " << j;
+    EXPECT_GT(dv_dr.head<3>().norm(), 1e-5);  // [m/s per m]: the term is there
     up = exact;
     down = exact;
     up.pseudo_range_rate[u] += d_rate;
@@ -398,7 +402,7 @@ TEST(LeastSquares, SensitivityIsTheSolversResponseToEachMeasurement) {
   const Eigen::Vector4d common = g.position_clock.leftCols(s.sats.count).rowwise().sum();
   EXPECT_LT((common - Eigen::Vector4d(0, 0, 0, 1)).norm(), 1e-9);
   EXPECT_TRUE(g.position_clock.rightCols(kMaxSatellites - s.sats.count).isZero(0.0));
-  EXPECT_FALSE(least_squares_sensitivity(make_scene(kLondon, 3).sats, s.r_ea_e, var).valid);
+  EXPECT_FALSE(least_squares_sensitivity(make_scene(kLondon, 3).sats, s.r_ea_e, s.v_ea_e, var).valid);
 }
 
 // ---------------------------------------------------------------- no allocation per epoch
