@@ -19,7 +19,14 @@
 //                  random walk, scale factors, cross-couplings, G_g, and the
 //                  bias instability as Gauss-Markov states,
 //         c  (3): the GNSS correlated position error (NED, Gauss-Markov),
-//         a  (N - 9): the filter's applied sensor estimate ]
+//         v  (3, land-vehicle filters): odometer scale factor, mounting pitch, yaw,
+//         a  (N - 9): the filter's applied sensor estimate,
+//         p  (gnss.solution: least_squares): per satellite of the constellation,
+//            one state per ranging term that is on: signal in space, zenith
+//            ionosphere, zenith troposphere (constant over a pass) and code
+//            multipath (Gauss-Markov), restarted uncorrelated with the rest
+//            of y when the satellite starts a pass (absent from the previous
+//            epoch), as sim::RangingReceiver draws them ]
 // The INS feels the residual s - G a (G puts each filter sensor state on the
 // truth state of the same term; a filter without Gauss-Markov states has its
 // bias state on the truth's turn-on bias, and the truth's Gauss-Markov part is
@@ -30,7 +37,16 @@
 // discretized as the filter discretizes (trapezoidal or first order, the same
 // blocks and boundaries). At a GNSS fix with the filter's gain K:
 //   z = H_t [dn; s - G a] + C_n_e c + v,   dn -= K_n z,   a += K_s z,
-// with H_t the measurement matrix of the 48-state truth layout. The error of
+// with H_t the measurement matrix of the 48-state truth layout. A
+// least-squares receiver's fix (gnss.solution: least_squares) has no c: its
+// error is the epoch's sensitivity G = (H^T W H)^-1 H^T W at the true
+// antenna (nav::least_squares_sensitivity) applied to each visible
+// satellite's range error d_rho_j = p_sis + m_I(el) p_iono + m_T(el) p_tropo
+// + p_mp + code noise, and the velocity, solved at that position, moves by
+// G_v D G d_rho as well (D: d rho_dot / d r); the range-rate noise enters
+// through G_v. The receiver clock is common to every satellite and goes into
+// the fix's clock alone. The filter's R is the receiver's (H^T W H)^-1.
+// No fix below 4 satellites or above gnss.pdop_mask. The error of
 // each recorded quantity is a fixed combination of y (position: C_n_e dn;
 // accelerometer bias: (a_b + a_gm) - (s_b + s_gm); ...).
 //
@@ -89,11 +105,15 @@ struct CovarianceOptions {
 /// initial_errors.{attitude,velocity,position}, imu.{accel,gyro}.{bias,
 /// bias_instability, random_walk, noise, quantization, scale_factor,
 /// cross_coupling}, imu.gyro.g_sensitivity, gnss.{position_noise,
-/// velocity_noise (when the filter fuses velocity), correlated_position_error}.
+/// velocity_noise (when the filter fuses velocity), correlated_position_error}
+/// or, for a least-squares receiver, gnss.{signal_in_space, ionosphere,
+/// troposphere, multipath, code_noise, range_rate_noise}; vehicle.* with
+/// land-vehicle aiding.
 std::vector<std::string> error_sources(const Scenario& s);
 
 /// Throws std::invalid_argument when the analysis cannot treat the scenario's
-/// filter (van_loan discretization: use trapezoidal).
+/// filter (van_loan discretization: use trapezoidal; tight coupling; the IMU
+/// stationarity detector).
 void check_covariance_scenario(const Scenario& s);
 
 /// The covariance analysis of the scenario over its truth (one thread). A set
