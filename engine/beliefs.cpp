@@ -124,7 +124,15 @@ FilterBeliefs make_beliefs(const Scenario& s) {
                                                        mv.odometer.rate_hz * mv.odometer.rate_hz;
   b.aiding.nonholonomic = Eigen::Vector2d(aid_var(mv.lateral_noise), aid_var(mv.vertical_noise));
   b.aiding.zero_velocity = aid_var(mv.zero_velocity_noise);
-  b.aiding.zero_angular_rate = aid_var(mv.zero_rate_noise);
+  // ZARU compares the corrected rate of one IMU interval. Its white noise the
+  // filter adds itself (S_g / dt); a gyro that quantizes with the remainder
+  // carried (sim/imu/imu_model.hpp) adds the residual of two increments,
+  // (r_k-1 - r_k) / dt: q^2 / (6 dt^2) per axis, the largest axis's here (R
+  // is per axis and isotropic). Without it the budget of car-odometer.yaml
+  // found the heading 1.30x overconfident (docs/LAND_VEHICLE.md).
+  const double q_g = f.model_imu.gyro.quantization.cwiseAbs().maxCoeff();
+  const double dt_imu = 1.0 / f.model_imu.rate_hz;
+  b.aiding.zero_angular_rate = aid_var(mv.zero_rate_noise) + q_g * q_g / (6.0 * dt_imu * dt_imu);
 
   const InitialErrorSpec& ie = f.model_initial;
   const sim::ImuSpec& m = f.model_imu;
