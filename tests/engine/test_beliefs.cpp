@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "analysis/metrics/chi_square.hpp"
@@ -12,6 +13,7 @@
 #include "engine/beliefs.hpp"
 #include "nav/core/earth.hpp"
 #include "nav/ins/error_state.hpp"
+#include "sim/imu/imu_model.hpp"
 
 using namespace navmc;
 
@@ -158,4 +160,42 @@ TEST(Beliefs, InitialCovarianceRotatesNedToEcef) {
   EXPECT_EQ(P(nav::ix::ba + 2, nav::ix::ba + 2), 3e-8);
   EXPECT_EQ(P(nav::ix::bg + 1, nav::ix::bg + 1), 2e-12);
   EXPECT_EQ((P.block<3, 3>(nav::ix::att, nav::ix::vel).cwiseAbs().maxCoeff()), 0.0);  // uncorrelated blocks
+}
+
+TEST(Beliefs, ZeroAngularRateVarianceTakesTheGyroQuantization) {
+  // ZARU compares the corrected rate of one IMU interval with zero. The
+  // gyro quantizes its increments with the remainder carried
+  // (sim/imu/imu_model.hpp), so one interval's rate carries the difference
+  // of two residuals, (r_k-1 - r_k) / dt. Measured here on the sim's own gyro
+  // at rest, over trials (the same noise draws with and without
+  // quantization, so the difference is the quantization alone): the mean
+  // square the filter's ZARU R must add to the stationary noise. With the
+  // tactical gyro of car-odometer.yaml the noise is far below the step and
+  // does not dither: within a trial the residuals follow the constant
+  // increment of its own bias, a variance q^2 f (1 - f) / dt^2 (f: the
+  // increment's fraction of a step); over trials, whose biases spread f
+  // uniformly, q^2 / (6 dt^2), the value R takes.
+  const engine::Scenario s = app::load_scenario(scenario("car-odometer.yaml"), {});
+  const engine::FilterBeliefs b = engine::make_beliefs(s);
+  const double zero_rate = s.filter.model_vehicle.zero_rate_noise;
+  sim::ImuSpec with = s.imu, without = s.imu;
+  without.gyro.quantization.setZero();
+  ASSERT_GT(with.gyro.quantization.minCoeff(), 0.0);
+  const double dt = 1.0 / s.imu.rate_hz;
+  nav::ImuIncrement rest;  // about the Earth's rate in a level body; any small constant would do
+  rest.dtheta_ib_b = Eigen::Vector3d(5.2e-5, 0.0, -5.2e-5) * dt;
+  rest.dv_ib_b = Eigen::Vector3d(0.0, 0.0, -9.81) * dt;
+  constexpr int kTrials = 1000, kSamples = 200;
+  double sum2 = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    sim::ImuSensor q = sim::make_imu_sensor(with, 11, trial), w = sim::make_imu_sensor(without, 11, trial);
+    for (int k = 0; k < kSamples; ++k)
+      sum2 += ((q.measure(rest).dtheta_ib_b - w.measure(rest).dtheta_ib_b) / dt).squaredNorm();
+  }
+  const double measured = sum2 / (3.0 * kTrials * kSamples);  // per axis (R is isotropic; the steps are equal)
+  const double in_R = b.aiding.zero_angular_rate - zero_rate * zero_rate;
+  // over trials f (1 - f) has a relative spread of 45%: 3000 trial-axes give
+  // about 0.8% standard error; 4% is five of them
+  EXPECT_NEAR(in_R, measured, 0.04 * measured) << "ZARU R's quantization term against the sim's gyro";
+  EXPECT_GT(in_R, 0.5 * b.aiding.zero_angular_rate);  // in car-odometer.yaml it is most of R
 }
