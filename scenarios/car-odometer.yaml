@@ -6,14 +6,18 @@
 # vehicle's axes, and zero-velocity / zero-angular-rate updates in the
 # known static segments (60 s at the start, 30 s at the end). The filter adds
 # the 3 vehicle states (odometer scale factor, mounting pitch and yaw): 51
-# states. Its beliefs are matched (filter.model.vehicle defaults to vehicle).
+# states. Its beliefs are matched (filter.model.vehicle defaults to vehicle),
+# the ZARU R with the gyro's quantization (docs/LAND_VEHICLE.md). It passes
+# its gate (navmc run scenarios/car-odometer.yaml --check) with 300 trials,
+# seeds 1-3; with 100 the position ANEES has about 4 independent epochs and
+# a consistent filter fails the 85% share often.
 #
 # The sweep: odometer scale-factor sigma x outage length (navmc sweep
 # scenarios/car-odometer.yaml); `--set filter.aiding.odometer=false` etc.
 # turn single aids off.
 include: default.yaml
 name: car-odometer
-trials: 100
+trials: 300
 
 vehicle:
   mounting: {sigma: [0.2 deg, 0.5 deg, 0.5 deg]}     # roll, pitch, yaw of the IMU in the vehicle frame

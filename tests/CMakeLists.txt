@@ -97,6 +97,10 @@ set_tests_properties(check_gate PROPERTIES TIMEOUT 300)
 add_test(NAME honest_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/honest_models.sh $<TARGET_FILE:navmc>
   ${CMAKE_CURRENT_SOURCE_DIR}/app/honest)
 set_tests_properties(honest_models PROPERTIES TIMEOUT 900 COST 1000)
+# Shipped scenarios that pass their own gate keep passing it (issue 31).
+add_test(NAME shipped_gates COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shipped_gates.sh $<TARGET_FILE:navmc>
+  ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(shipped_gates PROPERTIES TIMEOUT 900 COST 1000)
 # navmc budget and the covariance sweep from the command line (issue 18).
 add_test(NAME budget_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/budget_cli.sh $<TARGET_FILE:navmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(budget_cli PROPERTIES TIMEOUT 300)
