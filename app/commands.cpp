@@ -20,6 +20,7 @@
 #include "config/lint.hpp"
 #include "app/run.hpp"
 #include "config/scenario.hpp"
+#include "engine/trial.hpp"
 #ifdef NAVMC_MPI
 #include "mpi/distributed.hpp"
 #endif
@@ -58,6 +59,8 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out,
     const std::string label = "epochs with ANEES " + block + " in 95% bounds";
     std::printf("  %-38s %11.1f %%\n", label.c_str(), 100.0 * share);
   }
+  if (const std::size_t d = engine::degenerate_states(s).size(); d > 0)  // (the full NEES's dof without them)
+    std::printf("  %-38s %12zu\n", "full-state NEES: degenerate states out", d);
   if (s.gnss.enabled) {
     std::printf("  %-38s %12.4g  [%.4g, %.4g]\n", "mean NIS (95% bounds)", m.mean_nis, m.mean_nis_bounds.lower,
                 m.mean_nis_bounds.upper);

@@ -37,7 +37,16 @@ struct TrialContext {
   Schedule schedule;  // when each event falls (step_loop.hpp)
   GnssSky sky;  // the satellites each GNSS epoch sees (empty unless gnss.solution: least_squares)
   std::vector<sim::StationaryInterval> stationary;  // the truth's stationary periods (ZUPT / ZARU, detection: scenario)
+  std::vector<int> full_nees_left_out;  // states the full NEES leaves out: the clock, the degenerate ones
 };
+
+/// The filter states that are degenerate for the full NEES: sensor and
+/// vehicle states whose term is zero in the truth and in the filter's model
+/// (no sigma, no value, no random walk or Gauss-Markov process). Their error
+/// stays 0 against a prior at its floor (engine::prior_floor) and would add 0
+/// where a chi-square degree of freedom adds 1. Navigation states are never
+/// left out. Indices in the filter's layout, ascending.
+std::vector<int> degenerate_states(const Scenario& s);
 
 /// The land-vehicle aids, in the order of the per-aid update counts
 /// (TrialRecord::events, /aiding in the HDF5 file, the summary).

@@ -95,7 +95,8 @@ class Trial {
   using Covariance = Eigen::Matrix<double, N, N>;
 
   Trial(const TrialContext& ctx, std::int64_t trial, analysis::TrialRecord& rec)
-      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), schedule_(ctx.schedule), rec_(rec), sensors_(s_, truth_, trial), detector_(s_.filter.aiding.detector),
+      : s_(ctx.scenario), truth_(ctx.truth), beliefs_(ctx.beliefs), sky_(ctx.sky), schedule_(ctx.schedule),
+        left_out_(ctx.full_nees_left_out), rec_(rec), sensors_(s_, truth_, trial), detector_(s_.filter.aiding.detector),
         detect_imu_(s_.filter.aiding.stationary_updates() &&
                     s_.filter.aiding.detection == StationaryDetection::imu),
         truth_stationary_(ctx.stationary), filter_(make_filter()) {
@@ -157,6 +158,7 @@ class Trial {
   const FilterBeliefs& beliefs_;
   const GnssSky& sky_;
   const Schedule& schedule_;
+  const std::vector<int>& left_out_;  // states the full NEES leaves out (TrialContext::full_nees_left_out)
   analysis::TrialRecord& rec_;
   TrialSensors sensors_;
   nav::StationarityDetector detector_;
@@ -371,16 +373,16 @@ bool Trial<N>::record_epoch(std::int64_t k, int epoch) {
   rec_.nees[static_cast<int>(NeesBlock::velocity)](epoch) = nees3(nav::ix::vel);
   rec_.nees[static_cast<int>(NeesBlock::attitude)](epoch) = nees3(nav::ix::att);
   // eps^T P^-1 eps = |L^-1 eps|^2
-  if (L.clk >= 0) {
-    // Tight coupling: the full NEES leaves out the receiver clock, whose true
-    // value between GNSS epochs the trial does not have: the NEES of the
-    // marginal of the other states, e^T P_oo^-1 e, here as the quadratic
-    // form of P with the clock rows and columns replaced by the identity and
-    // e zero there (the same number: that matrix is P_oo (+) I after a
-    // permutation), so that the padding beyond the layout needs no case.
+  if (!left_out_.empty()) {
+    // Left out: the receiver clock, whose true value between GNSS epochs the
+    // trial does not have, and the degenerate states (engine::degenerate_states).
+    // The NEES of the marginal of the other states, e^T P_oo^-1 e, here as
+    // the quadratic form of P with those rows and columns replaced by the
+    // identity and e zero there (the same number: that matrix is P_oo (+) I
+    // after a permutation), so that the padding beyond the layout needs no case.
     Covariance P_m = P;
     StateVector e_m = eps;
-    for (const int c : {L.clk, L.clk + 1}) {
+    for (const int c : left_out_) {
       P_m.row(c).setZero();
       P_m.col(c).setZero();
       P_m(c, c) = 1.0;

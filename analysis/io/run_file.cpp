@@ -122,6 +122,7 @@ void write_run(Group& root, const EnsembleAccumulator& acc, const RunSummary& su
     Dataset d = consistency.write(layout.nees[b].name, acc.anees(bi));
     write_interval_attrs(d, layout.nees[b].dof, acc.nees_bounds(bi), layout.confidence);
     d.set_attr("inside_share", acc.nees_inside_share(bi));
+    d.set_attr("states_left_out", static_cast<std::int64_t>(layout.nees[b].left_out));
   }
   if (layout.nis_dof > 0) {
     Dataset nis = consistency.write("nis", acc.mean_nis());

@@ -43,6 +43,7 @@ struct GroupLayout {
 struct NeesLayout {
   std::string name;
   int dof = 0;
+  int left_out = 0;  ///< states of the block not counted (degenerate: zero in the truth and the prior)
 };
 
 /// What each trial produces.

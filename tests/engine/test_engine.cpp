@@ -9,11 +9,14 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "analysis/io/h5.hpp"
 #include "app/commands.hpp"
 #include "app/run.hpp"
 #include "config/scenario.hpp"
+#include "engine/trial.hpp"
+#include "nav/ins/error_state.hpp"
 #include "nav/core/cpu.hpp"
 #include "nav/core/constants.hpp"
 #include "nav/core/earth.hpp"
@@ -112,6 +115,30 @@ TEST(Engine, MatchedFilterIsConsistent) {
   const auto bounds = analysis::chi2_interval(static_cast<double>(all) * L.nis_dof, 0.999);
   EXPECT_GT(m, bounds.lower / static_cast<double>(all));
   EXPECT_LT(m, bounds.upper / static_cast<double>(all));
+}
+
+TEST(Engine, FullStateNeesLeavesOutTheDegenerateStates) {
+  // The matched car with scale-factor and cross-coupling states that neither
+  // the truth nor the filter's model has (issue 31): their error stays 0
+  // against the floored prior. Left out, the full NEES of the other 15 states
+  // is a chi-square(15) and its ANEES lies inside its interval like the
+  // blocks'; counted, it would sit near 15 / 33 of its expected value.
+  const EngineRun x = run("matched_car.yaml", {"filter.states=cross_couplings"});
+  const nav::StateLayout L = nav::state_layout(x.s.filter.options);
+  ASSERT_EQ(L.size, 33);
+  std::vector<int> expected;
+  for (int i = 15; i < 33; ++i) expected.push_back(i);  // every scale-factor and cross-coupling state
+  EXPECT_EQ(engine::degenerate_states(x.s), expected);
+  const auto& st = *x.r.stats;
+  const auto& lay = st.layout();
+  const int full = lay.nees_index("nees");
+  EXPECT_EQ(lay.nees[static_cast<std::size_t>(full)].dof, 15);
+  EXPECT_EQ(lay.nees[static_cast<std::size_t>(full)].left_out, 18);
+  EXPECT_GE(st.nees_inside_share(full), 0.85);
+  // and a state with a term in the truth stays in: the accelerometer scale factor
+  const EngineRun y =
+      run("matched_car.yaml", {"filter.states=cross_couplings", "duration=4 min", "imu.accel.scale_factor={sigma: 300 ppm}"});
+  EXPECT_EQ(engine::degenerate_states(y.s).size(), 15u);
 }
 
 namespace {
