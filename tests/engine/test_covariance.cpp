@@ -50,6 +50,21 @@ int source_index(const CovarianceResult& r, const std::string& name) {
   return 0;
 }
 
+// Largest relative difference, over quantities, epochs and components, of
+// the sum of the sources' variances from the total true variance.
+double worst_budget_sum_error(const CovarianceResult& r) {
+  double worst = 0.0;
+  for (const CovarianceQuantity& q : r.quantities)
+    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
+      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
+        double sum = 0.0;
+        for (const auto& b : q.budget) sum += b(k, c);
+        const double total = q.true_sigma(k, c) * q.true_sigma(k, c);
+        if (total > 0.0) worst = std::max(worst, std::abs(sum - total) / total);
+      }
+  return worst;
+}
+
 // Monte Carlo of the same scenario, computed here from the trials' records:
 // per group, K x m mean square of the error; per NEES block, mean and
 // sample variance over the trials.
@@ -247,16 +262,7 @@ TEST(Covariance, LandVehicleAidsAgreeWithMonteCarlo) {
                            "vehicle.odometer.quantization", "vehicle.constraint_noise", "vehicle.stationary_noise"})
     EXPECT_NE(std::find(a.r.sources.begin(), a.r.sources.end(), name), a.r.sources.end()) << name;
   ASSERT_NE(a.r.find(ErrorGroup::odometer_scale_factor), nullptr);
-  double worst = 0.0;  // the sources add up to the total, as without aids
-  for (const CovarianceQuantity& q : a.r.quantities)
-    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
-      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
-        double sum = 0.0;
-        for (const auto& b : q.budget) sum += b(k, c);
-        const double total = q.true_sigma(k, c) * q.true_sigma(k, c);
-        if (total > 0.0) worst = std::max(worst, std::abs(sum - total) / total);
-      }
-  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst_budget_sum_error(a.r), 1e-9);  // the sources add up to the total, as without aids
   const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
   expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "car: odometer, NHC, ZUPT");
 }
@@ -276,16 +282,7 @@ TEST(Covariance, SatelliteFixSourcesAddUpToTheTotal) {
     EXPECT_NE(name, "gnss.receiver_clock");
   }
   EXPECT_GT(a.r.updates, 150);
-  double worst = 0.0;  // the sources add up to the total
-  for (const CovarianceQuantity& q : a.r.quantities)
-    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
-      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
-        double sum = 0.0;
-        for (const auto& b : q.budget) sum += b(k, c);
-        const double total = q.true_sigma(k, c) * q.true_sigma(k, c);
-        if (total > 0.0) worst = std::max(worst, std::abs(sum - total) / total);
-      }
-  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst_budget_sum_error(a.r), 1e-9);  // the sources add up to the total
 }
 
 TEST(Covariance, SatelliteFixesAgreeWithMonteCarlo) {
