@@ -87,12 +87,6 @@ PassStates pass_states(const Scenario& s, int first) {
   return p;
 }
 
-// The joint state's size: the truth, the applied estimate, the pass states.
-int joint_size(const Scenario& s) {
-  return applied_index(s) + nav::state_layout(s.filter.options).size - 9 +
-         pass_states(s, 0).size();
-}
-
 // The white noise one source puts on each land-vehicle row (per output).
 struct AidVariances {
   double odometer = 0.0;         // [m^2/s^2]
@@ -565,9 +559,10 @@ struct QuantityMap {
 
 std::vector<std::string> error_sources(const Scenario& s) {
   VectorXd mean0;
-  const int n = joint_size(s);
+  // y: the truth, the applied estimate, then the pass states (CovarianceRun)
+  const PassStates pass = pass_states(s, applied_index(s) + nav::state_layout(s.filter.options).size - 9);
   const std::vector<Source> src =
-      build_sources(s, n, Matrix3d::Identity(), fuses_velocity(s), pass_states(s, n - pass_states(s, 0).size()), mean0);
+      build_sources(s, pass.first + pass.size(), Matrix3d::Identity(), fuses_velocity(s), pass, mean0);
   std::vector<std::string> names;
   for (const Source& x : src) names.push_back(x.name);
   return names;
@@ -891,12 +886,8 @@ void CovarianceRun<N>::satellite_update(std::int64_t k, int j) {
   ++calls_;
   // No fix below 4 satellites or above the PDOP mask (sim::SatelliteFixReceiver).
   if (visible_.count < 4 || !(sky_.dop[static_cast<std::size_t>(j)].pdop <= s_.gnss.pdop_mask)) return;
-  const sim::RangingErrorSpec& believed = s_.filter.model_gnss.ranging;
-  for (int i = 0; i < visible_.count; ++i) {
-    const auto u = static_cast<std::size_t>(i);
-    variances_.pseudorange[u] = sim::pseudorange_variance(believed, elevations_[u]);
-    variances_.pseudo_range_rate[u] = sim::pseudo_range_rate_variance(believed);
-  }
+  // the weights the receiver believes (sim::SatelliteFixReceiver)
+  sim::ranging_variances(s_.filter.model_gnss.ranging, visible_.count, elevations_, variances_);
   const nav::NavState T = truth_.state(k);
   const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
   const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);

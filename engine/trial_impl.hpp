@@ -221,13 +221,7 @@ std::optional<double> Trial<N>::gnss_update(std::int64_t k, double t, int j) {
     sky_.visible(j, visible_, elevations_);
     if (visible_.count == 0) return std::nullopt;
     const nav::RangingMeasurements& z = sensors_.ranges(k, t, visible_, elevations_);
-    const sim::RangingErrorSpec& believed = s_.filter.model_gnss.ranging;
-    const double var_rate = sim::pseudo_range_rate_variance(believed);
-    for (int i = 0; i < visible_.count; ++i) {
-      const auto u = static_cast<std::size_t>(i);
-      ranging_var_.pseudorange[u] = sim::pseudorange_variance(believed, elevations_[u]);
-      ranging_var_.pseudo_range_rate[u] = var_rate;
-    }
+    sim::ranging_variances(s_.filter.model_gnss.ranging, visible_.count, elevations_, ranging_var_);
     const double nis = filter_.update_ranging(visible_, z, ranging_var_).nis;
     const double q = analysis::chi2_sf(nis, 2.0 * visible_.count);
     return -2.0 * std::log(std::max(q, 1e-300));  // chi-square(2): Q_2(x) = exp(-x / 2)

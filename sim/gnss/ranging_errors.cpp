@@ -49,6 +49,16 @@ double pseudo_range_rate_variance(const RangingErrorSpec& s) {
   return s.range_rate_noise_sigma * s.range_rate_noise_sigma;
 }
 
+void ranging_variances(const RangingErrorSpec& s, int count, const std::array<double, nav::kMaxSatellites>& el,
+                       nav::RangingVariances& out) {
+  const double var_rate = pseudo_range_rate_variance(s);
+  for (int j = 0; j < count; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    out.pseudorange[u] = pseudorange_variance(s, el[u]);
+    out.pseudo_range_rate[u] = var_rate;
+  }
+}
+
 Eigen::Matrix2d clock_process_noise(const ReceiverClockSpec& c, double dt) {
   Eigen::Matrix2d Q;
   Q(0, 0) = c.phase_psd * dt + c.frequency_psd * dt * dt * dt / 3.0;

@@ -58,6 +58,7 @@
 #include <array>
 #include <cstdint>
 
+#include "nav/gnss/least_squares.hpp"
 #include "nav/gnss/ranging.hpp"
 #include "nav/gnss/satellite.hpp"
 #include "sim/random/rng.hpp"
@@ -123,6 +124,12 @@ double tropo_mapping(double elevation);
 double pseudorange_variance(const RangingErrorSpec& spec, double elevation);
 /// The pseudo-range-rate error variance the receiver believes [m^2/s^2].
 double pseudo_range_rate_variance(const RangingErrorSpec& spec);
+
+/// Both variances of the first `count` satellites of an epoch, elevations[j]
+/// [rad] belonging to satellite j (the weights of a least-squares fix and the
+/// R of tight coupling's rows). No heap allocation.
+void ranging_variances(const RangingErrorSpec& spec, int count,
+                       const std::array<double, nav::kMaxSatellites>& elevations, nav::RangingVariances& out);
 
 /// Covariance Q of the clock's (offset, drift) noise accumulated over dt [s].
 Eigen::Matrix2d clock_process_noise(const ReceiverClockSpec& clock, double dt);

@@ -21,11 +21,7 @@ bool SatelliteFixReceiver::measure(double t, const nav::NavState& truth, const V
                                    const nav::SatelliteSet& sats,
                                    const std::array<double, nav::kMaxSatellites>& elevations, GnssFix& out) {
   (void)measure_ranges(t, truth, w_ib_b, sats, elevations);
-  const double var_rate = pseudo_range_rate_variance(believed_);
-  for (int j = 0; j < sats.count; ++j) {
-    var_.pseudorange[static_cast<std::size_t>(j)] = pseudorange_variance(believed_, elevations[static_cast<std::size_t>(j)]);
-    var_.pseudo_range_rate[static_cast<std::size_t>(j)] = var_rate;
-  }
+  ranging_variances(believed_, sats.count, elevations, var_);
   if (sats.count < 4) return false;
   last_ = nav::least_squares_fix(sats, meas_, var_, guess_);
   if (!last_.converged) return false;
