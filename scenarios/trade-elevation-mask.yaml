@@ -8,6 +8,14 @@
 # fewer than 4 satellites remain, or the PDOP exceeds gnss.pdop_mask (25),
 # the receiver has no fix and the filter coasts.
 #
+# A named mismatch: the filter takes each fix's error for white noise with
+# the receiver's (H^T W H)^-1, while the ranging errors are constant over
+# each satellite's pass. navmc budget finds the position 13.3x overconfident
+# horizontally at the end, 90.3% of the true variance from gnss.ionosphere
+# (docs/COVARIANCE.md, "Satellites"). The checks: block below asserts that
+# lie, so `navmc run scenarios/trade-elevation-mask.yaml --check` exits 0
+# exactly when it is seen.
+#
 #   navmc sweep scenarios/trade-elevation-mask.yaml
 #   navmc plot results/trade-elevation-mask-sweep.h5
 #
@@ -61,3 +69,8 @@ output: {rate: 1 Hz, per_trial: false}
 sweep:
   vary:
     gnss.elevation_mask: [5 deg, 10 deg, 15 deg, 20 deg, 25 deg, 30 deg, 35 deg, 40 deg]
+
+# The documented mismatch (above): position RMS far above the filter's sigma.
+checks:
+  - {name: position overconfident (white-noise fixes), rms_over_sigma: position_ned, axis: horizontal,
+     within: [5, 40], window: {start: 120 s}}
