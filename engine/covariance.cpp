@@ -53,8 +53,12 @@ static_assert(kTruthVehicle.size == kTruthStates + 3 && kTruthVehicle.veh == kTr
 
 // The land-vehicle states enter y when the filter has them (land-vehicle aiding).
 bool has_vehicle(const Scenario& s) { return nav::state_layout(s.filter.options).veh >= 0; }
+// The truth's receiver clock (offset, drift) enters y with a tightly coupled filter.
+bool is_tight(const Scenario& s) { return s.gnss.enabled && nav::state_layout(s.filter.options).clk >= 0; }
+// Index of the truth's receiver clock in y (tight coupling: 2 states).
+int clock_index(const Scenario& s) { return kVeh + (has_vehicle(s) ? 3 : 0); }
 // Index of the filter's applied sensor estimate (N - 9 states) in y.
-int applied_index(const Scenario& s) { return kVeh + (has_vehicle(s) ? 3 : 0); }
+int applied_index(const Scenario& s) { return clock_index(s) + (is_tight(s) ? 2 : 0); }
 
 // The per-satellite ranging errors of a receiver's own fix (gnss.solution:
 // least_squares), as the truth draws them (sim/gnss/ranging_errors.hpp): for
@@ -119,6 +123,7 @@ struct Source {
   std::array<double, kPassTerms> pass_var{};  // variance of a pass state at the start of its pass
   double code_var = 0.0;                      // white pseudo-range noise per satellite [m^2]
   double rate_var = 0.0;                      // white range-rate noise per satellite [m^2/s^2]
+  sim::ReceiverClockSpec clock{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  // tight coupling: the PSDs drive the clock
 };
 
 Vector3d sq(const Vector3d& v) { return v.cwiseProduct(v); }
@@ -134,6 +139,8 @@ struct Triad {
 // initial y of the terms' fixed values (mean0).
 std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_n0, bool fuse_velocity,
                                   const PassStates& pass, VectorXd& mean0) {
+  const bool tight = is_tight(s);
+  fuse_velocity = fuse_velocity || tight;  // tight coupling takes every range rate
   const int S = n - 9;
   const double dt = 1.0 / s.imu.rate_hz;
   std::vector<Source> out;
@@ -267,7 +274,26 @@ std::vector<Source> build_sources(const Scenario& s, int n, const Matrix3d& C_e_
     // code and range-rate noise through the fix's sensitivity. The receiver
     // clock is a common error of every satellite: the fix's clock takes it
     // whole (nav::LeastSquaresSensitivity), so it is no source of the fix.
+    // Tight coupling: the same terms enter each pseudo-range and range-rate
+    // row, and the receiver clock is a source (its 2 states in y, stored as
+    // the filter's initial estimate propagated minus the truth, so that the
+    // filter's clock error c^ - c is y_truth - y_applied as for a sensor state).
     const sim::RangingErrorSpec& r = s.gnss.ranging;
+    if (tight) {
+      const int c = clock_index(s);
+      const sim::ReceiverClockSpec& truth = r.clock;
+      const sim::ReceiverClockSpec& believed = s.filter.model_gnss.ranging.clock;
+      mean0(c) = believed.offset - truth.offset;
+      mean0(c + 1) = believed.drift - truth.drift;
+      if (truth.offset_sigma > 0.0 || truth.drift_sigma > 0.0 || truth.phase_psd > 0.0 || truth.frequency_psd > 0.0) {
+        Source src = make("gnss.receiver_clock", false, 0);
+        src.Y0(c, c) = truth.offset_sigma * truth.offset_sigma;
+        src.Y0(c + 1, c + 1) = truth.drift_sigma * truth.drift_sigma;
+        src.clock.phase_psd = truth.phase_psd;
+        src.clock.frequency_psd = truth.frequency_psd;
+        out.push_back(std::move(src));
+      }
+    }
     const std::pair<const char*, double> terms[kPassTerms] = {{"gnss.signal_in_space", r.sis_sigma},
                                                               {"gnss.ionosphere", r.zenith_iono_sigma},
                                                               {"gnss.troposphere", r.zenith_tropo_sigma},
@@ -335,6 +361,8 @@ Source total_source(const std::vector<Source>& sources, int n) {
     for (int k = 0; k < kPassTerms; ++k) t.pass_var[static_cast<std::size_t>(k)] += s.pass_var[static_cast<std::size_t>(k)];
     t.code_var += s.code_var;
     t.rate_var += s.rate_var;
+    t.clock.phase_psd += s.clock.phase_psd;
+    t.clock.frequency_psd += s.clock.frequency_psd;
   }
   return t;
 }
@@ -347,6 +375,12 @@ struct Transition {
   std::vector<Eigen::Index> decaying;  // sensor states with d != 1 (the rest keep Yss)
   VectorXd fs;  // n - 9: diagonal of the continuous dynamics
   Eigen::Index nb = 0;  // B's leading columns that may be non-zero (the pass states have no dynamics coupling)
+  // Tight coupling: the clock pairs (offset at sensor index c, drift at c + 1)
+  // of the truth and of the filter's applied estimate, offset += T drift
+  // (Groves 14.2.7), and the truth pair's index, which takes the clock noise.
+  std::vector<Eigen::Index> clock_pairs;
+  Eigen::Index clock_truth = -1;
+  double T = 0.0;
 };
 
 // The covariance of each source (and of the total) and the mean, propagated together.
@@ -387,6 +421,14 @@ class JointPropagation {
         congruence(Y, Phi);
         add_noise(Y, src, C_b_e, T, qd);
       }
+      // The clock after the rest, as the filter (InsGnssFilter::propagate_clock):
+      // its transition and its exact discrete noise (sim::clock_process_noise).
+      for (const Eigen::Index c : Phi.clock_pairs) {
+        Y.row(9 + c) += Phi.T * Y.row(9 + c + 1);
+        Y.col(9 + c) += Phi.T * Y.col(9 + c + 1);
+      }
+      if (Phi.clock_truth >= 0 && (src.clock.phase_psd > 0.0 || src.clock.frequency_psd > 0.0))
+        Y.block<2, 2>(9 + Phi.clock_truth, 9 + Phi.clock_truth) += sim::clock_process_noise(src.clock, Phi.T);
     };
     propagate_full(Y_total_, total_);
     for (std::size_t i = 0; i < sources_.size(); ++i) {
@@ -530,6 +572,7 @@ class JointPropagation {
     const MatrixXd top = Phi.A * L.topRows(9) + Phi.B.leftCols(Phi.nb) * L.middleRows(9, Phi.nb);
     L.bottomRows(S) = Phi.d.asDiagonal() * L.bottomRows(S);
     L.topRows(9) = top;
+    for (const Eigen::Index c : Phi.clock_pairs) L.row(9 + c) += Phi.T * L.row(9 + c + 1);
   }
 
   int n_;
@@ -572,10 +615,6 @@ void check_covariance_scenario(const Scenario& s) {
   if (s.filter.options.discretization == nav::Discretization::van_loan)
     throw std::invalid_argument(
         "filter.discretization: van_loan is not available to the covariance analysis; use trapezoidal");
-  if (s.gnss.enabled && nav::state_layout(s.filter.options).clk >= 0)
-    throw std::invalid_argument(
-        "filter.integration: tightly_coupled is not available to the covariance analysis yet; use method: "
-        "monte_carlo (a least-squares receiver's fixes are: gnss.solution: least_squares with loose coupling)");
   if (s.filter.aiding.stationary_updates() && s.filter.aiding.detection == StationaryDetection::imu)
     throw std::invalid_argument(
         "filter.aiding.stationary.detection: imu is not available to the covariance analysis (it has no IMU "
@@ -645,7 +684,7 @@ class CovarianceRun {
         method_(beliefs_.config.discretization), C_b_v_true_(nav::mounting_dcm(s.vehicle.mounting_value)),
         sky_(make_gnss_sky(s, truth)), filter_(make_filter(truth, beliefs_, Lf_)), joint_(make_joint(opt)) {
     // Filter sensor state j (index 9 + j) -> the truth state of the same term.
-    to_truth_.assign(static_cast<std::size_t>(S_f_), 0);
+    to_truth_.assign(static_cast<std::size_t>(S_f_), -1);
     auto map_block = [&](int f, int t, int len) {
       if (f < 0) return;
       for (int i = 0; i < len; ++i)
@@ -660,9 +699,9 @@ class CovarianceRun {
     map_block(Lf_.gg, kTruth.gg, 9);
     map_block(Lf_.gma, kTruth.gma, 3);
     map_block(Lf_.gmg, kTruth.gmg, 3);
-    // The vehicle states map to y's (not to the 48-state truth: -1 there).
-    if (Lf_.veh >= 0)
-      for (int i = 0; i < 3; ++i) to_truth_[static_cast<std::size_t>(Lf_.veh + i - 9)] = -1;
+    // The vehicle and clock states map to y's own (beyond the 48-state truth).
+    map_block(Lf_.veh, kVeh, 3);
+    if (is_tight(s)) map_block(Lf_.clk, clock_index(s), 2);
     // The truth's sensor dynamics (only the Gauss-Markov correlation times enter F).
     if (s.imu.accel.bias_instability.correlation_time > 0.0)
       truth_model_.accel_bias_tau = s.imu.accel.bias_instability.correlation_time;
@@ -689,6 +728,10 @@ class CovarianceRun {
     Phi_.d = VectorXd::Ones(n_ - 9);
     Phi_.fs = VectorXd::Zero(n_ - 9);
     Phi_.nb = pass_.first - 9;
+    if (is_tight(s)) {  // the truth's clock and the filter's applied clock estimate
+      Phi_.clock_truth = clock_index(s) - 9;
+      Phi_.clock_pairs = {Phi_.clock_truth, applied_ + Lf_.clk - 18};
+    }
     // The multipath states decay with the truth's correlation time; the other pass terms are constant.
     if (pass_.offset[kMultipath] >= 0)
       for (int b = 0; b < pass_.satellites; ++b)
@@ -699,7 +742,9 @@ class CovarianceRun {
   }
 
   bool gnss_epoch(std::int64_t k, double, int j, bool) {
-    if (s_.gnss.uses_satellites())
+    if (Lf_.clk >= 0)
+      ranging_update(k, j);
+    else if (s_.gnss.uses_satellites())
       satellite_update(k, j);
     else
       update(k);
@@ -752,6 +797,13 @@ class CovarianceRun {
   void update(std::int64_t k);
   // The receiver's own fix at step k, GNSS epoch j (gnss.solution: least_squares).
   void satellite_update(std::int64_t k, int j);
+  // Tight coupling at step k, GNSS epoch j: each satellite's pseudo-range and
+  // range-rate row into the joint system with the filter's own gain.
+  void ranging_update(std::int64_t k, int j);
+  // A satellite of visible_ absent from the previous measuring call starts its pass states.
+  void start_passes();
+  // Column of the truth's 48-state (or kTruthVehicle) rows for y index t; -1: none (the clock).
+  static int truth_row_column(int t) { return t < kTruthStates ? t : (t < kVeh + 3 ? t - kVeh + kTruthStates : -1); }
   // The fix just fused at step k (antenna at r, v): Hy_, the truth's rows on
   // y without the receiver's error terms, and GK_, the filter's gain on y.
   void fix_rows(std::int64_t k, const Vector3d& r, const Vector3d& v);
@@ -801,7 +853,7 @@ class CovarianceRun {
   nav::RangingVariances variances_{};
   nav::InsGnssFilter<N> filter_;
   JointPropagation joint_;
-  std::vector<int> to_truth_;
+  std::vector<int> to_truth_;  // filter sensor state j -> index in y of the truth state of the same term (-1: none)
   nav::ImuNoiseModel truth_model_;
   double tau_c_ = 0.0;
   VectorXd fs_f_;
@@ -824,7 +876,7 @@ void CovarianceRun<N>::flush() {
   Fns_.leftCols(kTruthStates - 9) = Ft.Fns;
   for (int j = 0; j < S_f_; ++j) {
     const int t = to_truth_[static_cast<std::size_t>(j)];
-    if (t >= 0) Fns_.col(applied_ - 9 + j) = -Ft.Fns.col(t - 9);  // (vehicle states: no dynamics)
+    if (t >= 9 && t < kTruthStates) Fns_.col(applied_ - 9 + j) = -Ft.Fns.col(t - 9);  // (vehicle, clock: none here)
   }
   Phi_.fs.head(kTruthStates - 9) = Ft.fs;
   Phi_.fs.segment<3>(kCorr - 9).setConstant(tau_c_ > 0.0 ? -1.0 / tau_c_ : 0.0);
@@ -839,6 +891,7 @@ void CovarianceRun<N>::flush() {
   Phi_.decaying.clear();
   for (Eigen::Index i = 0; i < Phi_.d.size(); ++i)
     if (Phi_.d(i) != 1.0) Phi_.decaying.push_back(i);
+  Phi_.T = T;
   joint_.predict(Phi_, ins.C_b_e, T, method_);
   acc_.reset();
 }
@@ -875,15 +928,7 @@ void CovarianceRun<N>::satellite_update(std::int64_t k, int j) {
   filter_.flush_covariance();
   flush();
   sky_.visible(j, visible_, elevations_);
-  // A satellite absent from the previous epoch starts a pass, as in RangingReceiver::measure.
-  for (int i = 0; i < visible_.count; ++i) {
-    const int id = visible_.sat[static_cast<std::size_t>(i)].id;
-    if (last_call_[static_cast<std::size_t>(id)] != calls_ - 1)
-      for (int t = 0; t < kPassTerms; ++t)
-        if (pass_.offset[static_cast<std::size_t>(t)] >= 0) joint_.start_pass(pass_.index(id, t), t);
-    last_call_[static_cast<std::size_t>(id)] = calls_;
-  }
-  ++calls_;
+  start_passes();
   // No fix below 4 satellites or above the PDOP mask (sim::SatelliteFixReceiver).
   if (visible_.count < 4 || !(sky_.dop[static_cast<std::size_t>(j)].pdop <= s_.gnss.pdop_mask)) return;
   // the weights the receiver believes (sim::SatelliteFixReceiver)
@@ -934,6 +979,98 @@ void CovarianceRun<N>::satellite_update(std::int64_t k, int j) {
 }
 
 template <int N>
+void CovarianceRun<N>::start_passes() {
+  // A satellite absent from the previous call starts a pass, as in RangingReceiver::measure.
+  for (int i = 0; i < visible_.count; ++i) {
+    const int id = visible_.sat[static_cast<std::size_t>(i)].id;
+    if (last_call_[static_cast<std::size_t>(id)] != calls_ - 1)
+      for (int t = 0; t < kPassTerms; ++t)
+        if (pass_.offset[static_cast<std::size_t>(t)] >= 0) joint_.start_pass(pass_.index(id, t), t);
+    last_call_[static_cast<std::size_t>(id)] = calls_;
+  }
+  ++calls_;
+}
+
+template <int N>
+void CovarianceRun<N>::ranging_update(std::int64_t k, int j) {
+  filter_.flush_covariance();
+  flush();
+  sky_.visible(j, visible_, elevations_);
+  if (visible_.count == 0) return;  // the trial measures nothing (and starts no pass) at such an epoch
+  start_passes();
+  sim::ranging_variances(s_.filter.model_gnss.ranging, visible_.count, elevations_, variances_);
+  const nav::NavState T = truth_.state(k);
+  const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
+  const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);
+  const Vector3d v = sim::antenna_velocity(T, w, s_.gnss.lever_arm_b);
+  // The truth's rows, at the filter's state of the epoch (every row is
+  // linearized there; the feedback comes after the last): H_r, H_v on the
+  // 48-state truth layout and each satellite's line-of-sight derivatives at
+  // the INS antenna (nav/gnss/tightly_coupled.hpp).
+  const nav::NavState ins = filter_.ins();
+  const Vector3d& l = s_.gnss.lever_arm_b;
+  const Vector3d r_ea = nav::antenna_position(ins, l), v_ea = nav::antenna_velocity(ins, filter_.corrected_angular_rate(), l);
+  const Eigen::Matrix<double, 6, kTruthStates> H48 =
+      nav::position_velocity_measurement<kTruthStates>(ins, filter_.corrected_angular_rate(), last_specific_force(k),
+                                                       Matrix3d::Identity(), l, r, v,
+                                                       Eigen::Matrix<double, 6, 6>::Identity(), kTruth)
+          .H;
+  // The exact measurements of the reference: the true ranges with the
+  // filter's own clock (its innovations are zero but for the INS's rounding).
+  nav::RangingMeasurements z;
+  z.count = visible_.count;
+  for (int i = 0; i < visible_.count; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const nav::RangingPrediction p =
+        nav::predict_ranging(visible_.sat[u], r, v, filter_.clock_offset(), filter_.clock_drift());
+    z.pseudorange[u] = p.pseudorange;
+    z.pseudo_range_rate[u] = p.pseudo_range_rate;
+  }
+  rows_.clear();
+  filter_.set_row_observer({&CovarianceRun<N>::observe_row, &rows_});
+  (void)filter_.update_ranging(visible_, z, variances_);
+  filter_.set_row_observer({});
+  if (static_cast<int>(rows_.size()) != 2 * visible_.count)
+    throw std::logic_error("covariance analysis: the filter's ranging rows do not match the truth's");
+  const int c = clock_index(s_);
+  Eigen::RowVectorXd hy(n_);
+  VectorXd gk(n_);
+  for (int i = 0; i < visible_.count; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const int id = visible_.sat[u].id;
+    const nav::RangingPrediction p = nav::predict_ranging(visible_.sat[u], r_ea, v_ea, 0.0, 0.0);
+    const double el = elevations_[u];
+    for (int row = 0; row < 2; ++row) {
+      // The truth's row on y: the antenna error through the line of sight,
+      // minus the clock error (offset for the pseudo-range, drift for the
+      // rate), then the same columns of the applied estimate with the sign flipped.
+      hy.setZero();
+      if (row == 0)
+        hy.head(kTruthStates) = p.d_rho_d_r * H48.topRows<3>();
+      else
+        hy.head(kTruthStates) = p.d_rate_d_v * H48.bottomRows<3>() + p.d_rate_d_r * H48.topRows<3>();
+      hy(c + row) = -1.0;
+      for (int jf = 0; jf < S_f_; ++jf) {
+        const int t = to_truth_[static_cast<std::size_t>(jf)];
+        if (t >= 0) hy(applied_ + jf) = -hy(t);
+      }
+      // The pseudo-range's pass terms, mapped by elevation as the truth draws them (Groves 9.79, 9.80).
+      if (row == 0) {
+        const double per_unit[kPassTerms] = {1.0, sim::iono_mapping(el), sim::tropo_mapping(el), 1.0};
+        for (int t = 0; t < kPassTerms; ++t)
+          if (pass_.offset[static_cast<std::size_t>(t)] >= 0) hy(pass_.index(id, t)) = per_unit[t];
+      }
+      const VectorXd& K = rows_[static_cast<std::size_t>(2 * i + row)].K;
+      gk.setZero();
+      gk.head(9) = -K.head(9);
+      gk.segment(applied_, S_f_) = K.segment(9, S_f_);
+      joint_.update_row(gk, hy, [&](const Source& src) { return row == 0 ? src.code_var : src.rate_var; });
+    }
+  }
+  ++res_.updates;
+}
+
+template <int N>
 void CovarianceRun<N>::fix_rows(std::int64_t k, const Vector3d& r, const Vector3d& v) {
   const int m = filter_.last_update_dim();
   // The truth's measurement matrix on the 48-state layout, at the filter's INS.
@@ -951,7 +1088,7 @@ void CovarianceRun<N>::fix_rows(std::int64_t k, const Vector3d& r, const Vector3
   Hy_.leftCols(kTruthStates) = H48.topRows(m);
   for (int j = 0; j < S_f_; ++j) {
     const int t = to_truth_[static_cast<std::size_t>(j)];
-    if (t >= 0) Hy_.col(applied_ + j) = -H48.topRows(m).col(t);
+    if (t >= 0 && t < kTruthStates) Hy_.col(applied_ + j) = -H48.topRows(m).col(t);
   }
   const Eigen::Matrix<double, N, 6>& K = filter_.last_gain();
   GK_ = MatrixXd::Zero(n_, m);
@@ -978,8 +1115,8 @@ void CovarianceRun<N>::aid_rows(const MatrixXd& Hv, Update&& update, RowVariance
     hy.head(kTruthStates) = h.head(kTruthStates);
     hy.segment(kVeh, 3) = h.segment(kTruthStates, 3);
     for (int j = 0; j < S_f_; ++j) {
-      const int t = to_truth_[static_cast<std::size_t>(j)];
-      hy(applied_ + j) = -(t >= 0 ? h(t) : h(kTruthStates + (j + 9 - Lf_.veh)));
+      const int col = truth_row_column(to_truth_[static_cast<std::size_t>(j)]);
+      if (col >= 0) hy(applied_ + j) = -h(col);
     }
     const VectorXd& K = rows_[i].K;
     gk.setZero();

@@ -20,6 +20,10 @@
 //                  bias instability as Gauss-Markov states,
 //         c  (3): the GNSS correlated position error (NED, Gauss-Markov),
 //         v  (3, land-vehicle filters): odometer scale factor, mounting pitch, yaw,
+//         k  (2, tight coupling): the truth's receiver clock offset and drift,
+//            stored as the filter's initial clock estimate propagated
+//            (c^0 + d^0 t) minus the truth, so that the filter's clock error
+//            c^ - c is k - (its applied clock in a), as for a sensor state,
 //         a  (N - 9): the filter's applied sensor estimate,
 //         p  (gnss.solution: least_squares): per satellite of the constellation,
 //            one state per ranging term that is on: signal in space, zenith
@@ -46,7 +50,17 @@
 // G_v D G d_rho as well (D: d rho_dot / d r); the range-rate noise enters
 // through G_v. The receiver clock is common to every satellite and goes into
 // the fix's clock alone. The filter's R is the receiver's (H^T W H)^-1.
-// No fix below 4 satellites or above gnss.pdop_mask. The error of
+// No fix below 4 satellites or above gnss.pdop_mask.
+// Tight coupling (filter.integration: tightly_coupled) takes the filter's
+// own scalar rows (InsGnssFilter::RowObserver), each satellite's pseudo-range
+// then its range rate, linearized at the INS of the epoch:
+//   z_rho = d_rho/d_r H_r [dn; s - G a] - (k_0 - a_clk) + sum of its pass terms + code noise,
+//   z_rate = (d_rate/d_v H_v + d_rate/d_r H_r) [dn; s - G a] - (k_1 - a_drift) + range-rate noise,
+// each with its gain, as the sequential update with one feedback after the
+// last row is to first order. The clocks (k and a_clk) move as the filter's
+// do, offset += T drift, and the truth's takes the exact discrete noise of its
+// PSDs (sim::clock_process_noise): the source gnss.receiver_clock, with its
+// initial offset and drift sigma. An epoch with no satellite is no update. The error of
 // each recorded quantity is a fixed combination of y (position: C_n_e dn;
 // accelerometer bias: (a_b + a_gm) - (s_b + s_gm); ...).
 //
@@ -107,13 +121,14 @@ struct CovarianceOptions {
 /// cross_coupling}, imu.gyro.g_sensitivity, gnss.{position_noise,
 /// velocity_noise (when the filter fuses velocity), correlated_position_error}
 /// or, for a least-squares receiver, gnss.{signal_in_space, ionosphere,
-/// troposphere, multipath, code_noise, range_rate_noise}; vehicle.* with
+/// troposphere, multipath, code_noise, range_rate_noise}, and
+/// gnss.receiver_clock with tight coupling; vehicle.* with
 /// land-vehicle aiding.
 std::vector<std::string> error_sources(const Scenario& s);
 
 /// Throws std::invalid_argument when the analysis cannot treat the scenario's
-/// filter (van_loan discretization: use trapezoidal; tight coupling; the IMU
-/// stationarity detector).
+/// filter (van_loan discretization: use trapezoidal; the IMU stationarity
+/// detector).
 void check_covariance_scenario(const Scenario& s);
 
 /// The covariance analysis of the scenario over its truth (one thread). A set

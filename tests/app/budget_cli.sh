@@ -124,15 +124,17 @@ rc=$?
 check "unknown key: exit 2, one line with file:line, nothing written" \
   sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$W/err') -eq 1 ] && grep -q 'noize' '$W/err' && [ ! -e '$W/k.h5' ]"
 
-# A least-squares receiver (issue 30): the per-satellite sources; tight coupling is refused.
+# A least-squares receiver (issue 30): the per-satellite sources.
 "$NAVMC" budget "$SRC/scenarios/trade-elevation-mask.yaml" --set "duration=2 min" -o "$W/ls.h5" >"$W/lsout" 2>"$W/lserr"
 check "budget of a least-squares receiver exits 0" [ $? -eq 0 ]
 check "it names the ranging sources, not the fix noise" \
   sh -c "h5ls '$W/ls.h5/budget/position_ned' | grep -q 'gnss.ionosphere' && grep -q 'gnss.ionosphere' '$W/lsout' && ! h5ls '$W/ls.h5/budget/position_ned' | grep -q 'gnss.position_noise'"
-"$NAVMC" budget "$SRC/scenarios/urban-canyon.yaml" -o "$W/tc.h5" >/dev/null 2>"$W/err"
-rc=$?
-check "tight coupling: exit 2, one line naming filter.integration, nothing written" \
-  sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$W/err') -eq 1 ] && grep -q 'filter.integration' '$W/err' && [ ! -e '$W/tc.h5' ]"
+# Tight coupling (issue 30, item 2): the same ranging sources through the
+# filter's rows, and the receiver clock as a source of its own.
+"$NAVMC" budget "$SRC/scenarios/urban-canyon.yaml" --set "duration=2 min" -o "$W/tc.h5" >"$W/tcout" 2>"$W/err"
+check "budget of a tightly coupled filter exits 0" [ $? -eq 0 ]
+check "it names the ranging sources and the receiver clock" \
+  sh -c "h5ls '$W/tc.h5/budget/position_ned' | grep -q 'gnss.multipath' && h5ls '$W/tc.h5/budget/position_ned' | grep -q 'gnss.receiver_clock' && grep -q '23-state filter' '$W/tcout'"
 
 "$NAVMC" sweep "$S" --method covariance --vary "imu.gyro.bias_instability.sigma=1 deg/h,3 deg/h,10 deg/h" \
   --target "max_outage_horizontal_error=5 m" -o "$W/s.h5" >"$W/sout" 2>"$W/serr"

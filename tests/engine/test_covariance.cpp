@@ -318,6 +318,101 @@ TEST(Covariance, EachRangingSourceAloneAgreesWithMonteCarlo) {
   }
 }
 
+// A tightly coupled filter with only white ranging errors and the truth's
+// clock model believes the truth: each scalar pseudo-range and range-rate
+// row, the clock's shear and its exact noise in the joint system reproduce
+// the filter's own P (nav/filter) to rounding.
+TEST(Covariance, MatchedTightFilterTrueCovarianceIsItsOwn) {
+  const Analysed a = analyse(
+      "budget_matched.yaml",
+      {"gnss.solution=least_squares", "gnss.constellation=nominal", "gnss.elevation_mask=10 deg",
+       "gnss.signal_in_space=0 m", "gnss.ionosphere=0 m", "gnss.troposphere=0 m", "gnss.code_noise=1 m",
+       "gnss.range_rate_noise=0.02 m/s",
+       "gnss.receiver_clock={offset: {value: 10000 m, sigma: 30 m}, drift: {value: 100 m/s, sigma: 1 m/s}, "
+       "phase_psd: 0.01 m^2/s, frequency_psd: 0.04 m^2/s^3}",
+       "filter.integration=tightly_coupled"});
+  EXPECT_EQ(a.r.state_size, 50);
+  EXPECT_GT(a.r.updates, 150);
+  EXPECT_NE(std::find(a.r.sources.begin(), a.r.sources.end(), "gnss.receiver_clock"), a.r.sources.end());
+  double worst = 0.0;
+  for (const CovarianceQuantity& q : a.r.quantities)
+    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
+      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
+        const double f = q.filter_sigma(k, c), t = q.true_sigma(k, c);
+        ASSERT_GT(f, 0.0) << engine::info(q.group).name;
+        worst = std::max(worst, std::abs(t - f) / f);
+      }
+  EXPECT_LT(worst, 1e-8);
+  for (const auto& e : a.r.expected_nees)
+    for (Eigen::Index k = 0; k < e.size(); ++k) EXPECT_NEAR(e(k), 3.0, 1e-6) << k;
+  EXPECT_LT(worst_budget_sum_error(a.r), 1e-9);
+}
+
+TEST(Covariance, TightCouplingAgreesWithMonteCarlo) {
+  // budget_tight.yaml: the sky and car of budget_ls.yaml, a tightly coupled
+  // filter that takes every per-satellite constant for white noise (issue
+  // 30, item 2). Every ranging term and the clock are sources; they add up
+  // to the total; 1000 trials, the Bonferroni criterion above.
+  const Analysed a = analyse("budget_tight.yaml");
+  for (const char* name : {"gnss.signal_in_space", "gnss.ionosphere", "gnss.troposphere", "gnss.multipath",
+                           "gnss.code_noise", "gnss.range_rate_noise", "gnss.receiver_clock"})
+    EXPECT_NE(std::find(a.r.sources.begin(), a.r.sources.end(), name), a.r.sources.end()) << name;
+  EXPECT_EQ(a.r.state_size, 23);
+  EXPECT_GT(a.r.updates, 150);
+  EXPECT_LT(worst_budget_sum_error(a.r), 1e-9);
+  const MonteCarlo mc = monte_carlo(a.s, a.truth, 1000);
+  expect_matches_monte_carlo(a, mc, 0.001 / tests_per_case(true), true, "tight coupling");
+}
+
+TEST(Covariance, ClockAndAidSourcesAloneAgreeWithMonteCarlo) {
+  // One source alone in the truth, the filter's beliefs those of the full
+  // scenario: the receiver clock of the tight filter (its initial offset and
+  // drift and its phase and frequency noise) and the NHC's slip and
+  // suspension noise of the aided car. 400 trials each. (Not the mounting:
+  // alone, the filter calibrates it to sub-millimetre errors, below a
+  // deterministic error of about 3 mm common to every trial that the
+  // analysis does not model; docs/COVARIANCE.md.)
+  const std::vector<std::string> still = {"imu={rate: 100 Hz, preset: ideal}",
+                                          "initial_errors={attitude: 0 deg, velocity: 0 m/s, position: 0 m}",
+                                          "filter.model.imu={rate: 100 Hz, preset: tactical}",
+                                          "filter.model.initial_errors={attitude: [0.05 deg, 0.05 deg, 0.5 deg], "
+                                          "velocity: 0.1 m/s, position: 2 m}"};
+  struct Case {
+    const char* file;
+    const char* source;
+    std::vector<std::string> set;
+  };
+  const std::vector<Case> cases = {
+      {"budget_tight.yaml",
+       "gnss.receiver_clock",
+       {"gnss.signal_in_space=0 m", "gnss.ionosphere=0 m", "gnss.troposphere=0 m",
+        "gnss.multipath={sigma: 0 m, correlation_time: 20 s}", "gnss.code_noise=0 m", "gnss.range_rate_noise=0 m/s",
+        "filter.model.gnss={signal_in_space: 1 m, ionosphere: 2 m, troposphere: 0.2 m, code_noise: 1 m, "
+        "range_rate_noise: 0.02 m/s, multipath: {sigma: 1 m, correlation_time: 20 s}}"}},
+      {"budget_car.yaml",
+       "vehicle.constraint_noise",
+       {"gnss.position_noise=0 m", "gnss.velocity_noise=0 m/s",
+        "gnss.correlated_position_error={sigma: 0 m, correlation_time: 60 s}",
+        "vehicle={constraint_noise: {lateral: 0.05 m/s, vertical: 0.03 m/s}, odometer: {rate: 10 Hz, "
+        "lever_arm: [-1.4 m, 0.75 m, 0.4 m]}}",
+        "filter.model.gnss={rate: 1 Hz, position_noise: [1.5 m, 1.5 m, 3 m], velocity_noise: 0.05 m/s, "
+        "lever_arm: [0.5 m, 0 m, -1.2 m], correlated_position_error: {sigma: [0.5 m, 0.5 m, 1 m], "
+        "correlation_time: 60 s}}",
+        "filter.model.vehicle={mounting: {sigma: [0.2 deg, 0.5 deg, 0.5 deg]}, constraint_noise: {lateral: 0.05 m/s, "
+        "vertical: 0.03 m/s}, stationary_noise: {velocity: 0.005 m/s, angular_rate: 0.001 deg/s}, odometer: {rate: "
+        "10 Hz, lever_arm: [-1.4 m, 0.75 m, 0.4 m], scale_factor: {sigma: 0.3 %}, noise: 0.02 m/s, "
+        "quantization: 0.002 m}}"}},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> set = still;
+    set.insert(set.end(), c.set.begin(), c.set.end());
+    const Analysed a = analyse(c.file, set);
+    ASSERT_EQ(a.r.sources, std::vector<std::string>{c.source});
+    const MonteCarlo mc = monte_carlo(a.s, a.truth, 400);
+    expect_matches_monte_carlo(a, mc, 0.001 / (2.0 * tests_per_case(false)), false, c.source);
+  }
+}
+
 TEST(Covariance, EachSourceAloneAgreesWithMonteCarlo) {
   // One source at a time under the same mismatched filter: a process the
   // filter models differently (bias instability), an unmodelled constant
