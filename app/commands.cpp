@@ -85,9 +85,15 @@ void print_summary(const Scenario& s, const RunResult& r, const fs::path& out,
   std::printf("  results: %s\n", out.string().c_str());
 }
 
-// The model lint (lint.hpp) on stderr: one warning line per mismatched term.
-void print_mismatches(const Scenario& s) {
-  for (const std::string& line : model_mismatches(s)) std::fprintf(stderr, "navmc: warning: %s\n", line.c_str());
+// The model lint (lint.hpp) on stderr: one warning line per mismatched term;
+// with a budget cause, its term's line first.
+void print_mismatches(const Scenario& s, const std::optional<BudgetCause>& cause = std::nullopt) {
+  std::vector<std::string> lines = model_mismatches(s);
+  if (cause) {
+    const std::string key = cause->source + ":";
+    std::stable_partition(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(key, 0) == 0; });
+  }
+  for (const std::string& line : lines) std::fprintf(stderr, "navmc: warning: %s\n", line.c_str());
 }
 
 }  // namespace
@@ -136,9 +142,32 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& set) 
   try {
     const Scenario s = load_scenario(scenario, set);
     if (s.has_checks) validate_checks(s.checks, make_layout(s));
-    (void)sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);  // trajectory errors too
+    const sim::Truth truth = sim::generate_truth(s.trajectory, s.imu.rate_hz, s.duration);  // trajectory errors too
     std::cout << describe(s);
-    print_mismatches(s);
+    // The lint's order: the term the budget finds the largest cause of the
+    // filter's worst overconfidence (true/filter above 1.1) first, where the
+    // covariance analysis takes the scenario. The total alone first (a
+    // fraction of a second); the per-source budget only when it is needed.
+    std::optional<BudgetCause> cause;
+    bool covered = true;
+    try {
+      engine::check_covariance_scenario(s);
+    } catch (const std::invalid_argument&) {
+      covered = false;
+    }
+    try {
+      if (covered && largest_cause(engine::covariance_analysis(s, truth, {false}, &stop_flag()), 1.1).has_value())
+        cause = largest_cause(engine::covariance_analysis(s, truth, {}, &stop_flag()), 1.1);
+    } catch (const std::exception& e) {
+      std::cout << "# budget: not available (" << e.what() << ")\n";
+    }
+    if (cause) {
+      char line[512];
+      std::snprintf(line, sizeof line, "# budget: %s true/filter %.3g, largest source %s (%.1f%% of the true variance)\n",
+                    cause->row.c_str(), cause->ratio, cause->source.c_str(), cause->share);
+      std::cout << line;
+    }
+    print_mismatches(s, cause);
     std::cout << "# OK: " << scenario << " is valid\n";
     return kExitOk;
   } catch (const ConfigError& e) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/covariance.hpp"
 #include "engine/scenario.hpp"
 #include "sim/trajectory/truth.hpp"
 
@@ -67,6 +68,19 @@ int cmd_run(const RunCommand& c);
 int cmd_check(const std::string& scenario, const std::vector<std::string>& set);
 int cmd_allan(const AllanCommand& c);
 int cmd_budget(const BudgetCommand& c);
+
+/// The budget's answer to "why is this filter overconfident?": of the
+/// summary's rows (horizontal and vertical position, final and at their
+/// largest; tilt and heading, final), the one with the largest true/filter
+/// ratio above `above`, and its largest source (empty without the budget's
+/// sources). None when no row is above.
+struct BudgetCause {
+  std::string source;  // scenario key path, as engine::error_sources names it
+  double share = 0.0;  // of that row's true variance [%]
+  double ratio = 0.0;  // true / filter sigma of that row
+  std::string row;     // e.g. "heading, final"
+};
+std::optional<BudgetCause> largest_cause(const engine::CovarianceResult& r, double above = 1.0);
 int cmd_plot(const std::string& result, const std::string& out_dir);
 
 /// analysis/plot/navmc_plot.py of this tree (or $NAVMC_PLOT_SCRIPT), and a

@@ -129,7 +129,7 @@ void add_budget(CLI::App& app, Commands& k) {
   budget_cmd->add_flag("--force", budget.force, "Overwrite existing output files");
   budget_cmd->add_flag("--quiet", budget.quiet, "No summary on the terminal");
   budget_cmd->footer("Examples:\n  navmc budget scenarios/default.yaml\n"
-                     "  navmc budget scenarios/default-15-random-walk.yaml -o results/rw-budget.h5");
+                     "  navmc budget scenarios/mismatch/default-15-random-walk.yaml -o results/rw-budget.h5");
 }
 
 void add_export_replay(CLI::App& app, Commands& k) {

@@ -153,6 +153,27 @@ std::vector<std::string> model_mismatches(const Scenario& s) {
                     " in the truth, white in the filter (its variance is added to R): consecutive fixes' errors are "
                     "not independent as the filter assumes");
     }
+    if (T.uses_satellites()) {
+      // The per-satellite terms (sim/gnss/ranging_errors.hpp): constant over
+      // a pass or Gauss-Markov in the truth; the filter (or the receiver's
+      // weights) counts their variance as white at every epoch.
+      const sim::RangingErrorSpec& r = T.ranging;
+      const std::pair<const char*, double> per_pass[] = {{"gnss.signal_in_space", r.sis_sigma},
+                                                         {"gnss.ionosphere", r.zenith_iono_sigma},
+                                                         {"gnss.troposphere", r.zenith_tropo_sigma}};
+      const char* how = f.options.integration == nav::Integration::tightly_coupled
+                            ? "white in the filter (its variance is added to each pseudo-range's R)"
+                            : "white in the filter (the receiver's fix covariance counts it as white)";
+      for (const auto& [key, sigma] : per_pass)
+        if (sigma > 0.0)
+          out.push_back(std::string(key) + ": constant over each satellite's pass in the truth (1-sigma " +
+                        num(sigma, 1.0, "m") + (std::string(key) == "gnss.signal_in_space" ? "" : " at zenith") +
+                        "), " + how + ": the errors of consecutive epochs are not independent; expect overconfidence "
+                        "in position");
+      if (r.multipath.sigma > 0.0)
+        out.push_back("gnss.multipath: Gauss-Markov over " + num(r.multipath.correlation_time, 1.0, "s") +
+                      " in the truth (1-sigma " + num(r.multipath.sigma, 1.0, "m") + "), " + how);
+    }
     if ((M.lever_arm_b - T.lever_arm_b).cwiseAbs().maxCoeff() > 1e-9)
       out.push_back("gnss.lever_arm: the filter's (filter.model.gnss.lever_arm) differs from the truth's by " +
                     vec(M.lever_arm_b - T.lever_arm_b, 1.0, "m") + " (body axes)");

@@ -5,7 +5,7 @@
 # the biases, a Gauss-Markov state per axis for the bias instability, the scale
 # factors and the cross-couplings (15 + 6 + 6 + 12 = 39 states), and carries
 # the g-sensitivity as 9 Schmidt consider states (never updated).
-# scenarios/default-15-random-walk.yaml is the plain 15-state filter on the
+# scenarios/mismatch/default-15-random-walk.yaml is the plain 15-state filter on the
 # same car, which fails the gate (docs/FILTER_MODELS.md measures each
 # choice).
 name: default

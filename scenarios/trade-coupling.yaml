@@ -13,6 +13,13 @@
 # Both filters take the satellites' errors as white while they persist over
 # a pass, so both are optimistic about their sigma (docs/GNSS.md, "GNSS
 # satellites"); compare the RMS columns.
+#
+# A named mismatch, as trade-elevation-mask.yaml: navmc budget finds the
+# base point's position 13.4x overconfident horizontally at the end, 90.3% of
+# the true variance from gnss.ionosphere. The checks: block below asserts
+# that lie (Monte Carlo, seeds 1, 2, 3, loose and tight: horizontal RMS /
+# sigma 9.1 to 12.7 from 120 s), so `navmc run scenarios/trade-coupling.yaml
+# --check` exits 0 exactly when it is seen.
 name: trade-coupling
 duration: 6 min
 trials: 50
@@ -63,3 +70,7 @@ sweep:
   vary:
     gnss.elevation_mask: [10 deg, 20 deg, 30 deg, 35 deg, 40 deg, 45 deg]
     filter.integration: [loosely_coupled, tightly_coupled]
+
+checks:
+  - {name: position overconfident (per-pass ranging errors taken for white), rms_over_sigma: position_ned,
+     axis: horizontal, within: [5, 40], window: {start: 120 s}}

@@ -14,17 +14,19 @@ BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
 # Covariance.EachSourceAloneAgreesWithMonteCarlo (3 x 400). Under ASan they
 # took 300, 183 and 166 s of the suite's 826 s (fresh clone, 2026-12-22),
 # longer than the whole Release stage. Likewise the later ones of the same
-# kind: shipped_gates (default.yaml and car-odometer.yaml at their trial
-# counts), the land-vehicle and satellite agreement tests (1000 trials) and
-# EachRangingSourceAloneAgreesWithMonteCarlo (2 x 400); the satellite
-# sources' sum runs here (SatelliteFixSourcesAddUpToTheTotal). What they run is run here by shorter
+# kind: shipped_gates (every run scenario at its trial count), the
+# land-vehicle, satellite and tight-coupling agreement tests (1000 trials),
+# EachRangingSourceAloneAgreesWithMonteCarlo and
+# ClockAndAidSourcesAloneAgreeWithMonteCarlo (2 x 400 each); the satellite
+# sources' sum runs here (SatelliteFixSourcesAddUpToTheTotal), and the tight
+# filter's joint system in MatchedTightFilterTrueCovarianceIsItsOwn. What they run is run here by shorter
 # tests: the Gauss-Markov and consider filter of default.yaml (48 states) in
 # the SweepFile tests' Monte-Carlo and covariance sweeps, the covariance
 # analysis with its sources in Covariance.MatchedFilterTrueCovarianceIsItsOwn
 # and SourcesAddUpToTheTotal, the trial in every Engine test, navmc run
 # --check in check_gate. SANITIZE_EXCLUDE=' ' (a space) runs everything.
 # No LSan suppressions: no leak was reported, libgomp's included.
-EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|shipped_gates|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo|Covariance\.LandVehicleAidsAgreeWithMonteCarlo|Covariance\.SatelliteFixesAgreeWithMonteCarlo|Covariance\.EachRangingSourceAloneAgreesWithMonteCarlo)\$}"
+EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|shipped_gates|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo|Covariance\.LandVehicleAidsAgreeWithMonteCarlo|Covariance\.SatelliteFixesAgreeWithMonteCarlo|Covariance\.EachRangingSourceAloneAgreesWithMonteCarlo|Covariance\.TightCouplingAgreesWithMonteCarlo|Covariance\.ClockAndAidSourcesAloneAgreeWithMonteCarlo)\$}"
 ./tools/setup.sh
 # -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-capacity units of the
 # filter and the trial (cmake/StateSizes.cmake) dominate the build, and

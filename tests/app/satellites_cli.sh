@@ -19,7 +19,7 @@ check() {  # description, then a command that must succeed
   if "$@"; then echo "ok   $d"; else echo "FAIL $d"; fail=1; fi
 }
 
-"$NAVMC" run "$SRC/scenarios/urban-canyon.yaml" --trials 4 --set "duration=2 min" -o "$W/u.h5" >"$W/out" 2>"$W/err"
+"$NAVMC" run "$SRC/scenarios/mismatch/urban-canyon.yaml" --trials 4 --set "duration=2 min" -o "$W/u.h5" >"$W/out" 2>"$W/err"
 check "urban-canyon run exits 0" [ $? -eq 0 ]
 check "summary prints the fewest visible satellites" grep -q "fewest visible satellites" "$W/out"
 check "summary prints the largest PDOP" grep -q "largest PDOP" "$W/out"
@@ -74,7 +74,7 @@ check "urban canyon /gnss: counts = finite elevations >= 10 deg, min = attribute
 # open sky's, with the same elevations, and on average at most half as many
 # (a 20 m street between 25 m walls blocks below atan(25 / 10) = 68 deg
 # across the street; measured 2.1 against 10).
-"$NAVMC" run "$SRC/scenarios/urban-canyon.yaml" --trials 1 --set "duration=2 min" \
+"$NAVMC" run "$SRC/scenarios/mismatch/urban-canyon.yaml" --trials 1 --set "duration=2 min" \
   --set gnss.urban_canyon.building_height=0m -o "$W/o.h5" >"$W/oout" 2>"$W/oerr"
 check "open-sky run exits 0" [ $? -eq 0 ]
 check "open sky /gnss: the same checks, 4 to 12 satellites" "$PY" -c "$sky_check" "$W/o.h5" "$W/oout"

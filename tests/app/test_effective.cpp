@@ -76,7 +76,7 @@ TEST_P(EffectiveValues, ReloadGivesTheSameScenario) {
     EXPECT_NE(block.find(key), std::string::npos) << key;
   const fs::path dir = fs::temp_directory_path() / ("navmc-effective-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const fs::path reload = dir / GetParam();
+  const fs::path reload = dir / fs::path(GetParam()).filename();
   {
     std::ofstream out(reload);
     out << "include: " << file << "\n" << block;
@@ -133,12 +133,14 @@ TEST_P(EffectiveValues, ReloadGivesTheSameScenario) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EffectiveValues,
-                         ::testing::Values("default.yaml", "default-15-random-walk.yaml", "free-inertial.yaml", "urban-canyon.yaml", "aircraft.yaml",
-                                           "uav-consumer.yaml", "car-odometer.yaml"),
+                         ::testing::Values("default.yaml", "mismatch/default-15-random-walk.yaml",
+                                           "mismatch/free-inertial.yaml", "mismatch/urban-canyon.yaml", "aircraft.yaml",
+                                           "mismatch/aircraft-15-states.yaml", "mismatch/uav-consumer.yaml",
+                                           "car-odometer.yaml"),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.find('.'));
                            for (char& c : n)
-                             if (c == '-') c = '_';
+                             if (c == '-' || c == '/') c = '_';
                            return n;
                          });
 

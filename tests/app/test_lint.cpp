@@ -38,7 +38,7 @@ TEST(ModelLint, MatchedFilterHasNothingToReport) {
 }
 
 TEST(ModelLint, PlainFilterOnTheDefaultCarNamesTheUnmodelledTerms) {
-  const auto lines = app::model_mismatches(app::load_scenario(file("scenarios/default-15-random-walk.yaml")));
+  const auto lines = app::model_mismatches(app::load_scenario(file("scenarios/mismatch/default-15-random-walk.yaml")));
   // tactical.yaml: scale factors, cross-couplings, G_g, quantization, and the
   // Gauss-Markov instability under filter.bias_model: random_walk; no range
   // (0: unlimited), no GNSS correlated error, the filter's beliefs otherwise matched.
@@ -69,7 +69,7 @@ TEST(ModelLint, ShippedDefaultLeavesOnlyTheQuantization) {
 
 TEST(ModelLint, EstimatedTermsLeaveTheListAndBeliefsBelowTheTruthEnterIt) {
   const auto lines = app::model_mismatches(app::load_scenario(
-      file("scenarios/default-15-random-walk.yaml"),
+      file("scenarios/mismatch/default-15-random-walk.yaml"),
       {"filter.states=cross_couplings", "filter.model.imu.gyro.noise=0.001 deg/sqrt(h)",
        "filter.model.gnss.lever_arm=[0.4 m, 0 m, -1.2 m]", "filter.model.initial_errors.position=1 m"}));
   for (const auto& l : lines) {

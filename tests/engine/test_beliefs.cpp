@@ -1,6 +1,6 @@
 // The filter's beliefs (engine/beliefs.hpp) computed by hand for the default
 // scenario (tactical preset, scenarios/presets/tactical.yaml; GNSS and initial
-// errors of scenarios/default-15-random-walk.yaml, the default car with the plain 15-state filter), with the unit conversions written out
+// errors of scenarios/mismatch/default-15-random-walk.yaml, the default car with the plain 15-state filter), with the unit conversions written out
 // here, not taken from navmc's unit parser.
 #include <gtest/gtest.h>
 
@@ -35,7 +35,7 @@ void expect_near_rel(double got, double want, const std::string& what) {
 }  // namespace
 
 TEST(Beliefs, DefaultScenarioByHand) {
-  const app::Scenario s = app::load_scenario(scenario("default-15-random-walk.yaml"));
+  const app::Scenario s = app::load_scenario(scenario("mismatch/default-15-random-walk.yaml"));
   const engine::FilterBeliefs b = engine::make_beliefs(s);
 
   // Structure: as written in the scenario (closed loop, biases, trapezoidal),
@@ -102,7 +102,7 @@ TEST(Beliefs, GaussMarkovBiasStateAndGate) {
   // turn-on variance (and the bias random walk as its PSD), the Gauss-Markov
   // states take the configured tau and steady sigma (P0 = sigma^2).
   const app::Scenario s = app::load_scenario(
-      scenario("default-15-random-walk.yaml"),
+      scenario("mismatch/default-15-random-walk.yaml"),
       {"imu.preset=ideal", "imu.gyro.bias.sigma=1 deg/h", "imu.gyro.bias_instability.sigma=2 deg/h",
        "imu.gyro.bias_instability.correlation_time=300 s", "imu.gyro.random_walk=0.1 deg/h/sqrt(h)",
        "filter.bias_model=gauss_markov", "filter.gate.probability=0.999", "filter.use_velocity=false"});

@@ -1,6 +1,6 @@
 # Covariance analysis against Monte Carlo, mismatched filter: the tactical
 # preset (every eq. (4) term, quantization, Gauss-Markov instability) under
-# the plain 15-state random-walk filter (scenarios/default-15-random-walk.yaml),
+# the plain 15-state random-walk filter (scenarios/mismatch/default-15-random-walk.yaml),
 # on a shorter car loop with an outage, and a correlated GNSS error the
 # filter treats as white.
 name: budget-tactical-rw

@@ -7,7 +7,17 @@
 # tightly coupled: it updates with every pseudorange and range rate, even
 # where fewer than 4 satellites leave the receiver without a fix of its own.
 # Compare with the loose filter:
-#   navmc run scenarios/urban-canyon.yaml --set filter.integration=loosely_coupled
+#   navmc run scenarios/mismatch/urban-canyon.yaml --set filter.integration=loosely_coupled
+#
+# A named mismatch: the filter weights each pseudo-range with the believed
+# variance of every ranging term but takes them all for white noise, while
+# the signal-in-space error and the ionosphere and troposphere delays are
+# constant over each satellite's pass. navmc budget finds the height
+# overconfident: true/filter 9.5x at the end (13.2 m against 1.39 m), 78% of
+# the true variance from gnss.ionosphere and 18% from gnss.signal_in_space
+# (docs/COVARIANCE.md, "Satellites: tight coupling"). The checks: block below
+# asserts that lie, so --check exits 0 exactly when it is seen (Monte Carlo,
+# seeds 1, 2, 3: vertical RMS / sigma 3.6 to 13.2 from 120 s).
 name: urban-canyon
 duration: 8 min
 trials: 100
@@ -47,3 +57,6 @@ initial_errors:
   position: 5 m
 filter: {architecture: closed_loop, states: scale_factors, integration: tightly_coupled}
 output: {rate: 1 Hz}
+checks:
+  - {name: height overconfident (per-pass ranging errors taken for white), rms_over_sigma: position_ned,
+     axis: vertical, within: [2, 30], window: {start: 120 s}}
