@@ -12,10 +12,12 @@
 #
 # The bias instability is a first-order Gauss-Markov process (100 s
 # correlation time, the convention of the consumer/industrial/tactical
-# presets; the navigation preset itself uses 1 h). The filter is matched: it
-# models the instability as a bias random walk of PSD 2 sigma^2 / tau. Every
-# point uses the same seed (common random numbers), so the curve is smooth:
-# its differences are the gyros', not the noise's.
+# presets; the navigation preset itself uses 1 h). The filter is matched and
+# honest: the 48 states of scenarios/default.yaml, with Gauss-Markov bias
+# states of the truth's correlation time; its base point passes the default
+# gate (navmc run --check). Every point uses the same seed (common random
+# numbers), so the curve is smooth: its differences are the gyros', not the
+# noise's.
 name: trade-gyro-bias
 duration: 6 min
 trials: 50
@@ -57,7 +59,9 @@ initial_errors:
 
 filter:
   architecture: closed_loop
-  states: biases
+  states: cross_couplings        # biases, scale factors, cross-couplings (33)
+  bias_model: gauss_markov       # + 6 Gauss-Markov bias states
+  consider: [g_sensitivity]      # + 9 consider states
   discretization: trapezoidal
 
 output: {rate: 1 Hz, per_trial: false}

@@ -1,17 +1,19 @@
 # Trade study: which IMU grade keeps a car's position within 10 m through a
-# 60 s GNSS outage? The same car and GNSS as scenarios/default.yaml, with the
-# plain 15-state filter of scenarios/default-15-random-walk.yaml (shortened to
-# 6 min, one outage from 240 s to 300 s), with the IMU preset swept from
-# consumer to navigation grade. Every point uses the same seed
-# (common random numbers), so the differences are the IMU's, not the noise's.
+# 60 s GNSS outage? The same car, GNSS and 48-state filter as
+# scenarios/default.yaml (shortened to 6 min, one outage from 240 s to
+# 300 s), with the IMU preset swept from consumer to navigation grade. Every
+# point uses the same seed (common random numbers), so the differences are
+# the IMU's, not the noise's.
 #
 #   navmc sweep scenarios/trade-imu-grade.yaml
 #   navmc plot results/trade-imu-grade-sweep.h5
 #
 # The filter is matched to each IMU (filter.model.imu defaults to imu) and
-# estimates biases only (15 states): the larger scale-factor and
-# cross-coupling errors of the lower grades are unmodelled, as in many
-# real low-cost integrations.
+# honest about it: biases, scale factors and cross-couplings estimated,
+# Gauss-Markov bias states, the g-sensitivity considered (48 states). Its
+# base point (tactical) passes the default gate (navmc run --check). The
+# plain 15-state filter of scenarios/mismatch/default-15-random-walk.yaml
+# is as accurate on the tactical IMU but overconfident (docs/SWEEP.md).
 name: trade-imu-grade
 duration: 6 min
 trials: 50
@@ -51,7 +53,9 @@ initial_errors:
 
 filter:
   architecture: closed_loop
-  states: biases
+  states: cross_couplings        # biases, scale factors, cross-couplings (33)
+  bias_model: gauss_markov       # + 6 Gauss-Markov bias states
+  consider: [g_sensitivity]      # + 9 consider states
   discretization: trapezoidal
 
 output: {rate: 1 Hz, per_trial: false}

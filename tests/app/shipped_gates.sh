@@ -4,8 +4,10 @@
 # scenarios are honest filters (the default gate or their own checks:); each
 # scenario in scenarios/mismatch/ is a named demonstration whose checks:
 # block asserts the lie its header documents, so it passes exactly when that
-# lie is seen, and navmc check's first warning names the budget's top cause. Not here yet: the trade studies (trade-*.yaml), which are run
-# by navmc sweep.
+# lie is seen, and navmc check's first warning names the budget's top cause.
+# The trade studies' base points are run too (navmc run runs the scenario
+# without its sweep); a covariance twin (*-covariance.yaml) runs the same base
+# as the study it includes, so it is left out.
 # usage: shipped_gates.sh NAVMC_BINARY SCENARIO_DIR
 set -u
 NAVMC="$1"
@@ -14,8 +16,9 @@ WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 fail=0
 n=0
-for f in "$DIR/default.yaml" "$DIR/car-odometer.yaml" "$DIR/aircraft.yaml" "$DIR"/mismatch/*.yaml; do
+for f in "$DIR"/*.yaml "$DIR"/mismatch/*.yaml; do
   s=$(basename "$f" .yaml)
+  case "$s" in *-covariance) continue ;; esac
   n=$((n + 1))
   "$NAVMC" run "$f" --check --quiet -o "$WORK/$s.h5" >"$WORK/$s.out" 2>&1
   rc=$?
@@ -26,7 +29,7 @@ for f in "$DIR/default.yaml" "$DIR/car-odometer.yaml" "$DIR/aircraft.yaml" "$DIR
   fi
 done
 # the mismatch directory is not empty and each of its files declares its checks
-[ "$n" -ge 8 ] || { echo "FAIL only $n scenarios"; fail=1; }
+[ "$n" -ge 12 ] || { echo "FAIL only $n scenarios"; fail=1; }
 for f in "$DIR"/mismatch/*.yaml; do
   grep -q '^checks:' "$f" || { echo "FAIL $f: a named mismatch without a checks: block"; fail=1; }
   # The lint names the budget's top cause (issue 31, item 5): navmc check's
