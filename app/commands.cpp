@@ -155,6 +155,12 @@ int cmd_check(const std::string& scenario, const std::vector<std::string>& set) 
     } catch (const std::invalid_argument&) {
       covered = false;
     }
+    // (a long run is left to navmc budget: check stays quick, about 3 s per 10^6 IMU steps)
+    constexpr std::int64_t kMaxSteps = 1000000;
+    if (covered && truth.intervals() > kMaxSteps) {
+      std::cout << "# budget: skipped (" << truth.intervals() << " IMU steps; navmc budget names the largest cause)\n";
+      covered = false;
+    }
     try {
       if (covered && largest_cause(engine::covariance_analysis(s, truth, {false}, &stop_flag()), 1.1).has_value())
         cause = largest_cause(engine::covariance_analysis(s, truth, {}, &stop_flag()), 1.1);

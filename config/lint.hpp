@@ -5,6 +5,9 @@
 // warnings ("navmc: warning: <line>"); they never change the exit status.
 // The lines say what differs and, where it is known, which way it biases the
 // filter's covariance; the consistency gate (--check) measures the effect.
+// `navmc check` puts first the line of the term the covariance analysis
+// finds the largest cause of the filter's worst overconfidence
+// (app::largest_cause).
 #pragma once
 
 #include <string>
