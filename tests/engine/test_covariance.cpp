@@ -65,6 +65,22 @@ double worst_budget_sum_error(const CovarianceResult& r) {
   return worst;
 }
 
+// A matched filter: the true sigma is the filter's own (relative `tol`) for
+// every quantity and epoch, and so the expected NEES is the dimension.
+void expect_true_is_own(const CovarianceResult& r, double tol) {
+  double worst = 0.0;
+  for (const CovarianceQuantity& q : r.quantities)
+    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
+      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
+        const double f = q.filter_sigma(k, c), t = q.true_sigma(k, c);
+        ASSERT_GT(f, 0.0) << engine::info(q.group).name;
+        worst = std::max(worst, std::abs(t - f) / f);
+      }
+  EXPECT_LT(worst, tol);
+  for (const auto& e : r.expected_nees)
+    for (Eigen::Index k = 0; k < e.size(); ++k) EXPECT_NEAR(e(k), 3.0, 1e-6) << k;
+}
+
 // Monte Carlo of the same scenario, computed here from the trials' records:
 // per group, K x m mean square of the error; per NEES block, mean and
 // sample variance over the trials.
@@ -178,18 +194,7 @@ TEST(Covariance, MatchedFilterTrueCovarianceIsItsOwn) {
   const Analysed a = analyse("budget_matched.yaml");
   EXPECT_EQ(a.r.state_size, 48);
   EXPECT_GT(a.r.updates, 150);
-  double worst = 0.0;
-  for (const CovarianceQuantity& q : a.r.quantities)
-    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
-      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
-        const double f = q.filter_sigma(k, c), t = q.true_sigma(k, c);
-        ASSERT_GT(f, 0.0) << engine::info(q.group).name;
-        worst = std::max(worst, std::abs(t - f) / f);
-      }
-  EXPECT_LT(worst, 1e-9);
-  // and so the expected NEES is the dimension
-  for (const auto& e : a.r.expected_nees)
-    for (Eigen::Index k = 0; k < e.size(); ++k) EXPECT_NEAR(e(k), 3.0, 1e-6) << k;
+  expect_true_is_own(a.r, 1e-9);
 }
 
 TEST(Covariance, SourcesAddUpToTheTotal) {
@@ -334,17 +339,7 @@ TEST(Covariance, MatchedTightFilterTrueCovarianceIsItsOwn) {
   EXPECT_EQ(a.r.state_size, 50);
   EXPECT_GT(a.r.updates, 150);
   EXPECT_NE(std::find(a.r.sources.begin(), a.r.sources.end(), "gnss.receiver_clock"), a.r.sources.end());
-  double worst = 0.0;
-  for (const CovarianceQuantity& q : a.r.quantities)
-    for (Eigen::Index k = 0; k < q.true_sigma.rows(); ++k)
-      for (Eigen::Index c = 0; c < q.true_sigma.cols(); ++c) {
-        const double f = q.filter_sigma(k, c), t = q.true_sigma(k, c);
-        ASSERT_GT(f, 0.0) << engine::info(q.group).name;
-        worst = std::max(worst, std::abs(t - f) / f);
-      }
-  EXPECT_LT(worst, 1e-8);
-  for (const auto& e : a.r.expected_nees)
-    for (Eigen::Index k = 0; k < e.size(); ++k) EXPECT_NEAR(e(k), 3.0, 1e-6) << k;
+  expect_true_is_own(a.r, 1e-8);
   EXPECT_LT(worst_budget_sum_error(a.r), 1e-9);
 }
 
