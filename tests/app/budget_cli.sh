@@ -131,7 +131,7 @@ check "it names the ranging sources, not the fix noise" \
   sh -c "h5ls '$W/ls.h5/budget/position_ned' | grep -q 'gnss.ionosphere' && grep -q 'gnss.ionosphere' '$W/lsout' && ! h5ls '$W/ls.h5/budget/position_ned' | grep -q 'gnss.position_noise'"
 # Tight coupling (issue 30, item 2): the same ranging sources through the
 # filter's rows, and the receiver clock as a source of its own.
-"$NAVMC" budget "$SRC/scenarios/mismatch/urban-canyon.yaml" --set "duration=2 min" -o "$W/tc.h5" >"$W/tcout" 2>"$W/err"
+"$NAVMC" budget "$SRC/scenarios/mismatch/urban-canyon.yaml" --set "duration=50 s" -o "$W/tc.h5" >"$W/tcout" 2>"$W/err"
 check "budget of a tightly coupled filter exits 0" [ $? -eq 0 ]
 check "it names the ranging sources and the receiver clock" \
   sh -c "h5ls '$W/tc.h5/budget/position_ned' | grep -q 'gnss.multipath' && h5ls '$W/tc.h5/budget/position_ned' | grep -q 'gnss.receiver_clock' && grep -q '23-state filter' '$W/tcout'"

@@ -501,7 +501,10 @@ TEST(SweepPhysics, OutageErrorFallsWithImuGradeByMoreThanTenTimes) {
   c.scenario = kSource + "/scenarios/trade-imu-grade.yaml";
   c.output = (dir / "grade.h5").string();
   c.trials = 30;
-  c.set = {"duration=5 min"};  // the outage (240-300 s) still ends with the run
+  // The outage (240-300 s) still ends with the run. The plain 15-state
+  // filter the study shipped with: the grades' errors are the subject here,
+  // not the filter's honesty, and it is 3x cheaper under the sanitizers.
+  c.set = {"duration=5 min", "filter.states=biases", "filter.bias_model=random_walk", "filter.consider=[]"};
   c.quiet = true;
   ASSERT_EQ(cmd_sweep(c), kExitOk);
 
