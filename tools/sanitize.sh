@@ -19,14 +19,19 @@ BUILD_DIR="${NAVMC_ASAN_BUILD_DIR:-build-asan}"
 # EachRangingSourceAloneAgreesWithMonteCarlo and
 # ClockAndAidSourcesAloneAgreeWithMonteCarlo (2 x 400 each); the satellite
 # sources' sum runs here (SatelliteFixSourcesAddUpToTheTotal), and the tight
-# filter's joint system in MatchedTightFilterTrueCovarianceIsItsOwn. What they run is run here by shorter
+# filter's joint system in MatchedTightFilterTrueCovarianceIsItsOwn.
+# Two gate statistics of the same kind left out as well (190 and 157 s under
+# ASan, fresh clone 2026-12-25): LandVehicle.MatchedFilterWithEveryAidPassesTheGate
+# (every aid runs here in vehicle_cli's car-odometer runs and
+# LandVehicle.StraightOutage*) and Engine.FullStateNeesLeavesOutTheDegenerateStates
+# (the full-state NEES is recorded by every Engine test's trial). What they run is run here by shorter
 # tests: the Gauss-Markov and consider filter of default.yaml (48 states) in
 # the SweepFile tests' Monte-Carlo and covariance sweeps, the covariance
 # analysis with its sources in Covariance.MatchedFilterTrueCovarianceIsItsOwn
 # and SourcesAddUpToTheTotal, the trial in every Engine test, navmc run
 # --check in check_gate. SANITIZE_EXCLUDE=' ' (a space) runs everything.
 # No LSan suppressions: no leak was reported, libgomp's included.
-EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|shipped_gates|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo|Covariance\.LandVehicleAidsAgreeWithMonteCarlo|Covariance\.SatelliteFixesAgreeWithMonteCarlo|Covariance\.EachRangingSourceAloneAgreesWithMonteCarlo|Covariance\.TightCouplingAgreesWithMonteCarlo|Covariance\.ClockAndAidSourcesAloneAgreeWithMonteCarlo)\$}"
+EXCLUDE="${SANITIZE_EXCLUDE:-^(honest_models|shipped_gates|Covariance\.MismatchedFilterAgreesWithMonteCarlo|Covariance\.EachSourceAloneAgreesWithMonteCarlo|Covariance\.LandVehicleAidsAgreeWithMonteCarlo|Covariance\.SatelliteFixesAgreeWithMonteCarlo|Covariance\.EachRangingSourceAloneAgreesWithMonteCarlo|Covariance\.TightCouplingAgreesWithMonteCarlo|Covariance\.ClockAndAidSourcesAloneAgreeWithMonteCarlo|LandVehicle\.MatchedFilterWithEveryAidPassesTheGate|Engine\.FullStateNeesLeavesOutTheDegenerateStates)\$}"
 ./tools/setup.sh
 # -O1 -g1 instead of RelWithDebInfo's -O2 -g: the per-capacity units of the
 # filter and the trial (cmake/StateSizes.cmake) dominate the build, and
