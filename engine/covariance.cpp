@@ -809,6 +809,27 @@ class CovarianceRun {
   void fix_rows(std::int64_t k, const Vector3d& r, const Vector3d& v);
   // Epoch e of the result at step k.
   void record(std::int64_t k, int e);
+  // The true antenna position and velocity at step k (ECEF).
+  std::pair<Vector3d, Vector3d> true_antenna(std::int64_t k) const {
+    const nav::NavState T = truth_.state(k);
+    const Vector3d& w = truth_.w_ib_b[static_cast<std::size_t>(k)];
+    return {sim::antenna_position(T, s_.gnss.lever_arm_b), sim::antenna_velocity(T, w, s_.gnss.lever_arm_b)};
+  }
+  // Runs the filter's update with the row observer on: rows_ gets each scalar row's gain.
+  template <class Update>
+  void observed(Update&& update) {
+    rows_.clear();
+    filter_.set_row_observer({&CovarianceRun<N>::observe_row, &rows_});
+    update();
+    filter_.set_row_observer({});
+  }
+  // A row's gain on y (the filter's K: navigation errors "estimated minus
+  // true" are corrected by -K, the applied estimate by +K).
+  void gain_on_y(const VectorXd& K, VectorXd& gk) const {
+    gk.setZero();
+    gk.head(9) = -K.head(9);
+    gk.segment(applied_, S_f_) = K.segment(9, S_f_);  // (rows beyond the layout: the capacity's padding)
+  }
   // The truth's specific force over the IMU interval that ends at step k
   // (the linearization point of the rows, as the filter's own f_ib_b).
   Vector3d last_specific_force(std::int64_t k) const {
@@ -898,10 +919,7 @@ void CovarianceRun<N>::flush() {
 
 template <int N>
 void CovarianceRun<N>::update(std::int64_t k) {
-  const nav::NavState T = truth_.state(k);
-  const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
-  const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);
-  const Vector3d v = sim::antenna_velocity(T, w, s_.gnss.lever_arm_b);
+  const auto [r, v] = true_antenna(k);
   filter_.flush_covariance();
   flush();
   // The receiver's NED noise, resolved where the filter resolves its R (its
@@ -933,10 +951,7 @@ void CovarianceRun<N>::satellite_update(std::int64_t k, int j) {
   if (visible_.count < 4 || !(sky_.dop[static_cast<std::size_t>(j)].pdop <= s_.gnss.pdop_mask)) return;
   // the weights the receiver believes (sim::SatelliteFixReceiver)
   sim::ranging_variances(s_.filter.model_gnss.ranging, visible_.count, elevations_, variances_);
-  const nav::NavState T = truth_.state(k);
-  const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
-  const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);
-  const Vector3d v = sim::antenna_velocity(T, w, s_.gnss.lever_arm_b);
+  const auto [r, v] = true_antenna(k);
   // The fix's error, linearized: the sensitivity of the epoch's geometry at
   // the true antenna applied to each satellite's range errors.
   const nav::LeastSquaresSensitivity g = nav::least_squares_sensitivity(visible_, r, v, variances_);
@@ -999,10 +1014,7 @@ void CovarianceRun<N>::ranging_update(std::int64_t k, int j) {
   if (visible_.count == 0) return;  // the trial measures nothing (and starts no pass) at such an epoch
   start_passes();
   sim::ranging_variances(s_.filter.model_gnss.ranging, visible_.count, elevations_, variances_);
-  const nav::NavState T = truth_.state(k);
-  const Vector3d w = truth_.w_ib_b[static_cast<std::size_t>(k)];
-  const Vector3d r = sim::antenna_position(T, s_.gnss.lever_arm_b);
-  const Vector3d v = sim::antenna_velocity(T, w, s_.gnss.lever_arm_b);
+  const auto [r, v] = true_antenna(k);
   // The truth's rows, at the filter's state of the epoch (every row is
   // linearized there; the feedback comes after the last): H_r, H_v on the
   // 48-state truth layout and each satellite's line-of-sight derivatives at
@@ -1026,10 +1038,7 @@ void CovarianceRun<N>::ranging_update(std::int64_t k, int j) {
     z.pseudorange[u] = p.pseudorange;
     z.pseudo_range_rate[u] = p.pseudo_range_rate;
   }
-  rows_.clear();
-  filter_.set_row_observer({&CovarianceRun<N>::observe_row, &rows_});
-  (void)filter_.update_ranging(visible_, z, variances_);
-  filter_.set_row_observer({});
+  observed([&] { (void)filter_.update_ranging(visible_, z, variances_); });
   if (static_cast<int>(rows_.size()) != 2 * visible_.count)
     throw std::logic_error("covariance analysis: the filter's ranging rows do not match the truth's");
   const int c = clock_index(s_);
@@ -1060,10 +1069,7 @@ void CovarianceRun<N>::ranging_update(std::int64_t k, int j) {
         for (int t = 0; t < kPassTerms; ++t)
           if (pass_.offset[static_cast<std::size_t>(t)] >= 0) hy(pass_.index(id, t)) = per_unit[t];
       }
-      const VectorXd& K = rows_[static_cast<std::size_t>(2 * i + row)].K;
-      gk.setZero();
-      gk.head(9) = -K.head(9);
-      gk.segment(applied_, S_f_) = K.segment(9, S_f_);
+      gain_on_y(rows_[static_cast<std::size_t>(2 * i + row)].K, gk);
       joint_.update_row(gk, hy, [&](const Source& src) { return row == 0 ? src.code_var : src.rate_var; });
     }
   }
@@ -1099,10 +1105,7 @@ void CovarianceRun<N>::fix_rows(std::int64_t k, const Vector3d& r, const Vector3
 template <int N>
 template <class Update, class RowVariance>
 void CovarianceRun<N>::aid_rows(const MatrixXd& Hv, Update&& update, RowVariance&& r_of) {
-  rows_.clear();
-  filter_.set_row_observer({&CovarianceRun<N>::observe_row, &rows_});
-  update();
-  filter_.set_row_observer({});
+  observed(update);
   if (static_cast<Eigen::Index>(rows_.size()) != Hv.rows())
     throw std::logic_error("covariance analysis: the filter's aid rows do not match the truth's");
   Eigen::RowVectorXd hy(n_);
@@ -1118,10 +1121,7 @@ void CovarianceRun<N>::aid_rows(const MatrixXd& Hv, Update&& update, RowVariance
       const int col = truth_row_column(to_truth_[static_cast<std::size_t>(j)]);
       if (col >= 0) hy(applied_ + j) = -h(col);
     }
-    const VectorXd& K = rows_[i].K;
-    gk.setZero();
-    gk.head(9) = -K.head(9);
-    gk.segment(applied_, S_f_) = K.segment(9, S_f_);  // (rows beyond the layout: the capacity's padding)
+    gain_on_y(rows_[i].K, gk);
     joint_.update_row(gk, hy, [&](const Source& src) { return r_of(src, static_cast<int>(i)); });
   }
 }
